@@ -23,6 +23,7 @@ the tool holds. See ``shared/DESIGN.md`` section 1 for the resolved parameters.
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -49,11 +50,16 @@ _TOL = 1e-9
 _PI = math.pi
 _HALF_PI = 0.5 * math.pi
 _SCALARS = (float, int, np.float64, np.float32)
-_isfinite, _hypot, _sqrt, _atan2 = math.isfinite, math.hypot, math.sqrt, math.atan2
+_TWO_PI = 2.0 * math.pi
+_isfinite, _hypot, _sqrt, _atan2, _remainder = math.isfinite, math.hypot, math.sqrt, math.atan2, math.remainder
 
 
 class UnreachableError(ValueError):
     """The target cannot be reached by the top-down tool within the arm's geometry or limits."""
+
+
+def _is_real(value) -> bool:
+    return isinstance(value, numbers.Real) and not isinstance(value, bool)
 
 
 def _deg(values) -> tuple[float, ...]:
@@ -88,8 +94,9 @@ class ArmSpec:
     def __post_init__(self) -> None:
         for name in ("d1", "d2", "d3", "d4", "d5"):
             value = getattr(self, name)
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+            if not (_is_real(value) and math.isfinite(value) and value > 0):
                 raise ValueError(f"ArmSpec.{name} must be a finite length > 0 m, got {value!r}")
+            object.__setattr__(self, name, float(value))
         for name in ("q_min", "q_max", "velocity_limits", "effort_limits"):
             value = tuple(float(v) for v in getattr(self, name))
             if len(value) != N_JOINTS or not all(math.isfinite(v) for v in value):
@@ -109,6 +116,11 @@ class ArmSpec:
         for name in ("velocity_limits", "effort_limits"):
             if not all(v > 0 for v in getattr(self, name)):
                 raise ValueError(f"ArmSpec.{name} must all be > 0, got {getattr(self, name)!r}")
+        # Derived constants of the single-target IK, which is timed in microseconds.
+        bounds = tuple(b for lo, hi in zip(self.q_min, self.q_max) for b in (lo - _TOL, hi + _TOL))
+        object.__setattr__(self, "_ik_bounds", bounds)
+        object.__setattr__(self, "_ik_consts", (
+            self.d4 + self.d5 - self.d1, self.d2 * self.d2 + self.d3 * self.d3, 2.0 * self.d2 * self.d3))
 
     @classmethod
     def table2(cls) -> "ArmSpec":
@@ -279,7 +291,7 @@ def inverse_kinematics(
     :raises UnreachableError: target out of reach, or outside the joint limits
     :raises ValueError: NaN/inf or wrongly shaped input, unknown elbow
     """
-    if elbow not in ("down", "up"):
+    if elbow != "down" and elbow != "up":
         raise ValueError(f"elbow must be 'down' or 'up', got {elbow!r}")
     s = spec or DEFAULT_SPEC
     # A single target takes a scalar path: numpy's per-call overhead would dominate it.
@@ -287,21 +299,24 @@ def inverse_kinematics(
     if kind is np.ndarray:
         single = position.shape == (3,)
     else:
-        single = kind in (tuple, list) and len(position) == 3 and all(type(v) in _SCALARS for v in position)
-    if single and (yaw is None or type(yaw) in _SCALARS):
-        return _ik_single(position, yaw, elbow == "down", s, check_limits, fold)
-    return _ik_batch(position, yaw, elbow == "down", s, check_limits, fold)
+        single = (
+            (kind is tuple or kind is list)
+            and len(position) == 3
+            and type(position[0]) in _SCALARS
+            and type(position[1]) in _SCALARS
+            and type(position[2]) in _SCALARS
+        )
+    if not (single and (yaw is None or type(yaw) in _SCALARS)):
+        return _ik_batch(position, yaw, elbow == "down", s, check_limits, fold)
 
-
-def _ik_single(position, yaw, down: bool, s: ArmSpec, check_limits: bool, fold: bool) -> np.ndarray:
     x, y, z = position
     x, y, z = float(x), float(y), float(z)
     if not (_isfinite(x) and _isfinite(y) and _isfinite(z)) or (yaw is not None and not _isfinite(yaw)):
         raise ValueError(f"IK target and yaw must be finite, got ({x}, {y}, {z}), yaw {yaw}")
-    d2, d3 = s.d2, s.d3
+    h_offset, d_sq, d_prod = s._ik_consts
     r = _hypot(x, y)
-    h = z + s.d4 + s.d5 - s.d1  # wrist height above joint 2
-    c3 = (r * r + h * h - d2 * d2 - d3 * d3) / (2.0 * d2 * d3)
+    h = z + h_offset  # wrist height above joint 2
+    c3 = (r * r + h * h - d_sq) / d_prod
     if c3 > 1.0:
         if c3 > 1.0 + _TOL:
             raise UnreachableError(_reach_message((x, y, z), r, h, s))
@@ -310,29 +325,22 @@ def _ik_single(position, yaw, down: bool, s: ArmSpec, check_limits: bool, fold: 
         if c3 < -1.0 - _TOL:
             raise UnreachableError(_reach_message((x, y, z), r, h, s))
         c3 = -1.0
-    s3 = -_sqrt(1.0 - c3 * c3) if down else _sqrt(1.0 - c3 * c3)
+    s3 = -_sqrt(1.0 - c3 * c3) if elbow == "down" else _sqrt(1.0 - c3 * c3)
     q1 = _atan2(-x, y)
     q3 = _atan2(s3, c3)
-    q2 = _atan2(h, r) - _atan2(d3 * s3, d2 + d3 * c3)
+    q2 = _atan2(h, r) - _atan2(s.d3 * s3, s.d2 + s.d3 * c3)
     q4 = -_HALF_PI - q2 - q3
     if yaw is None:
         q5 = 0.0
     else:
         q5 = _HALF_PI + q1 - yaw
-        q5 = q5 - _PI * round(q5 / _PI) if fold else (q5 + _PI) % (2 * _PI) - _PI
+        q5 = _remainder(q5, _PI) if fold else _remainder(q5, _TWO_PI)
     if check_limits:
-        lo, hi = s.q_min, s.q_max
-        if not (
-            lo[0] - _TOL <= q1 <= hi[0] + _TOL
-            and lo[1] - _TOL <= q2 <= hi[1] + _TOL
-            and lo[2] - _TOL <= q3 <= hi[2] + _TOL
-            and lo[3] - _TOL <= q4 <= hi[3] + _TOL
-            and lo[4] - _TOL <= q5 <= hi[4] + _TOL
-        ):
+        L = s._ik_bounds
+        if not (L[0] <= q1 <= L[1] and L[2] <= q2 <= L[3] and L[4] <= q3 <= L[5]
+                and L[6] <= q4 <= L[7] and L[8] <= q5 <= L[9]):
             problem = _limit_violation((q1, q2, q3, q4, q5), s)
-            raise UnreachableError(
-                f"IK target ({x:.4f}, {y:.4f}, {z:.4f}) m, elbow {'down' if down else 'up'}: {problem}"
-            )
+            raise UnreachableError(f"IK target ({x:.4f}, {y:.4f}, {z:.4f}) m, elbow {elbow}: {problem}")
     return np.array((q1, q2, q3, q4, q5))
 
 
@@ -360,9 +368,10 @@ def _ik_batch(position, yaw, down: bool, s: ArmSpec, check_limits: bool, fold: b
             yaw = np.broadcast_to(yaw, x.shape)
         except ValueError:
             raise ValueError(f"IK yaw of shape {yaw.shape} does not broadcast to the batch {x.shape}") from None
+    h_offset, d_sq, d_prod = s._ik_consts
     r = np.hypot(x, y)
-    h = z + (s.d4 + s.d5 - s.d1)
-    c3 = (r * r + h * h - (s.d2 * s.d2 + s.d3 * s.d3)) / (2.0 * s.d2 * s.d3)
+    h = z + h_offset
+    c3 = (r * r + h * h - d_sq) / d_prod
     bad = np.abs(c3) > 1.0 + _TOL
     if np.any(bad):
         i = np.unravel_index(np.argmax(bad), bad.shape)

@@ -8,6 +8,7 @@ next. Its footprint is the report's (vertices v1..v8): x in [0, 0.075], y in [0.
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
 
 import numpy as np
@@ -33,8 +34,10 @@ class BlockSpec:
     def __post_init__(self) -> None:
         for name in ("length", "width", "height", "density"):
             value = getattr(self, name)
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+            if not (isinstance(value, numbers.Real) and not isinstance(value, bool)
+                    and math.isfinite(value) and value > 0):
                 raise ValueError(f"BlockSpec.{name} must be finite and > 0, got {value!r}")
+            object.__setattr__(self, name, float(value))
 
     @property
     def size(self) -> tuple[float, float, float]:
@@ -83,8 +86,10 @@ class TowerLayout:
             raise ValueError(f"TowerLayout.blocks_per_layer must be an int in [1, 10], got {self.blocks_per_layer!r}")
         if not (math.isfinite(self.gap) and 0.0 <= self.gap <= 0.01):
             raise ValueError(f"TowerLayout.gap must be in [0, 0.01] m, got {self.gap!r}")
-        if not all(math.isfinite(c) for c in self.center) or len(self.center) != 2:
+        if len(self.center) != 2 or not all(math.isfinite(c) for c in self.center):
             raise ValueError(f"TowerLayout.center must be two finite numbers (m), got {self.center!r}")
+        if not math.isfinite(self.first_layer_yaw):
+            raise ValueError(f"TowerLayout.first_layer_yaw must be finite (rad), got {self.first_layer_yaw!r}")
 
     @property
     def n_blocks(self) -> int:
@@ -154,5 +159,5 @@ class TowerLayout:
         return (self.center[0] - half, self.center[0] + half, self.center[1] - half, self.center[1] + half)
 
     def _check_layer(self, layer: int) -> None:
-        if not (isinstance(layer, (int, np.integer)) and 0 <= layer < self.n_layers):
+        if isinstance(layer, bool) or not (isinstance(layer, (int, np.integer)) and 0 <= layer < self.n_layers):
             raise ValueError(f"layer must be an int in [0, {self.n_layers - 1}], got {layer!r}")
