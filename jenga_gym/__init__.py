@@ -1,3 +1,22 @@
-"""jenga_gym: a 5-DOF arm builds a Jenga tower in PyBullet."""
+"""jenga_gym: a 5-DOF arm builds a Jenga tower in PyBullet.
+
+Importing the package registers ``JengaTower-v0`` (without importing PyBullet);
+``gymnasium.make("jenga_gym:JengaTower-v0")`` imports the package for you.
+"""
 
 __version__ = "0.1.0"
+
+ENV_ID = "JengaTower-v0"
+
+
+def register_envs() -> None:
+    """Register ``JengaTower-v0`` with Gymnasium."""
+    import gymnasium
+
+    if ENV_ID not in gymnasium.registry:
+        # No fixed TimeLimit: the environment truncates itself after 200 steps per block,
+        # so the limit scales with blocks_per_episode.
+        gymnasium.register(id=ENV_ID, entry_point="jenga_gym.envs.jenga_tower:JengaTowerEnv")
+
+
+register_envs()

@@ -1,0 +1,103 @@
+"""The arm in PyBullet, driven like a servo arm: joint position control with speed,
+acceleration and torque limits. Its setpoint moves smoothly every physics step, since setpoint
+jumps at the control rate give acceleration spikes of over 100 m/s^2 at the tool."""
+
+from __future__ import annotations
+
+import numpy as np
+import pybullet as p
+
+from jenga_gym.kinematics import ArmSpec
+from jenga_gym.sim.world import World
+from jenga_gym.urdf import arm_urdf, urdf_file
+
+__all__ = ["Arm"]
+
+TOOL_LINK_INDEX = 5  # PyBullet link index of frame {E} (links 0..4 are link1..link5)
+JOINT_INDICES = (0, 1, 2, 3, 4)
+
+
+class Arm:
+    """The report's arm, fixed to the table at frame {0}.
+
+    :param world: the PyBullet world
+    :param spec: the arm
+    :param max_acceleration: servo acceleration limit (rad/s^2)
+    :param position_gain: PyBullet's position-control gain of the servos
+    """
+
+    def __init__(self, world: World, spec: ArmSpec | None = None, max_acceleration: float = 12.0,
+                 position_gain: float = 0.3):
+        self.world = world
+        self.spec = spec or ArmSpec()
+        self.max_acceleration = max_acceleration
+        self.position_gain = position_gain
+        self._urdf = str(urdf_file(arm_urdf(self.spec)))
+        self._q_min = np.array(self.spec.q_min)
+        self._q_max = np.array(self.spec.q_max)
+        self._v_max = np.array(self.spec.velocity_limits)
+        self._forces = list(self.spec.effort_limits)
+        self.body = -1
+
+    def load(self, q: np.ndarray) -> None:
+        """Add the arm to a freshly reset world at configuration q (rad)."""
+        c = self.world.client
+        self.body = p.loadURDF(self._urdf, (0, 0, 0), useFixedBase=True, physicsClientId=c)
+        for j in JOINT_INDICES:
+            p.changeDynamics(self.body, j, linearDamping=0.0, angularDamping=0.0, jointDamping=0.05, physicsClientId=c)
+        self.reset(q)
+
+    def reset(self, q: np.ndarray) -> None:
+        q = np.clip(np.asarray(q, dtype=float), self._q_min, self._q_max)
+        for j in JOINT_INDICES:
+            p.resetJointState(self.body, j, q[j], 0.0, physicsClientId=self.world.client)
+        self.setpoint = q.copy()
+        self.setpoint_velocity = np.zeros(5)
+        self.goal = q.copy()
+
+    def set_goal(self, q_goal: np.ndarray) -> None:
+        """Joint angles to move to (rad), clipped to the joint limits."""
+        self.goal = np.clip(q_goal, self._q_min, self._q_max)
+
+    def plan_substeps(self, n: int, dt: float) -> np.ndarray:
+        """Advance the setpoint toward the goal for one control step of ``n`` physics steps:
+        speed and acceleration limited, slowing down to stop at the goal.
+
+        :return: setpoints for each physics step, shape (n, 5)
+        """
+        T = n * dt
+        err = self.goal - self.setpoint
+        # All joints move together on the line to the goal, so the tool keeps to its path (and
+        # stays pointing down) while the servos respect their speed and acceleration limits:
+        # the slowest joint sets the pace, which also slows down in time to stop at the goal.
+        abs_err = np.abs(err)
+        duration = max(T, float(np.max(abs_err / self._v_max)),
+                       float(np.max(np.sqrt(2.0 * abs_err / self.max_acceleration))))
+        v_target = err / duration
+        dv = v_target - self.setpoint_velocity
+        worst = float(np.max(np.abs(dv)))
+        limit = self.max_acceleration * T
+        v = self.setpoint_velocity + (dv * (limit / worst) if worst > limit else dv)
+        steps = self.setpoint + np.outer(np.arange(1, n + 1) * dt, v)
+        self.setpoint = steps[-1].copy()
+        self.setpoint_velocity = v
+        return steps
+
+    def command(self, setpoint: np.ndarray) -> None:
+        """Servo targets for the next physics step."""
+        p.setJointMotorControlArray(
+            self.body, JOINT_INDICES, p.POSITION_CONTROL, targetPositions=setpoint,
+            targetVelocities=self.setpoint_velocity, forces=self._forces,
+            positionGains=[self.position_gain] * 5, physicsClientId=self.world.client,
+        )
+
+    def joint_state(self) -> tuple[np.ndarray, np.ndarray]:
+        """Measured joint angles (rad) and speeds (rad/s)."""
+        states = p.getJointStates(self.body, JOINT_INDICES, physicsClientId=self.world.client)
+        return np.array([s[0] for s in states]), np.array([s[1] for s in states])
+
+    def tool_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """Frame {E} in the world: position (m) and quaternion (x, y, z, w)."""
+        state = p.getLinkState(self.body, TOOL_LINK_INDEX, computeForwardKinematics=True,
+                               physicsClientId=self.world.client)
+        return np.array(state[4]), np.array(state[5])

@@ -1,0 +1,78 @@
+"""Physics settings of the simulation, with what each one trades."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+__all__ = ["PhysicsConfig"]
+
+
+@dataclass(frozen=True)
+class PhysicsConfig:
+    """How the PyBullet world is stepped (DESIGN.md section 3 has the measurements).
+
+    :param time_step: physics step (s). 1/480 keeps a perfect 54-block tower within 0.75 mm
+        over 10 s; 1/240 lets it creep 5 mm and is not offered below this.
+    :param solver_iterations: constraint solver iterations per step; fewer is faster and softer.
+    :param control_frequency: policy steps per simulated second (Hz); each control step runs
+        ``round(1 / (control_frequency * time_step))`` physics steps.
+    :param block_friction: friction coefficient of a block (and of the table). Bullet multiplies
+        the two bodies' coefficients, so block on block sees ``block_friction ** 2``.
+    :param dynamic_layers: while a block is handled, only the top ``dynamic_layers`` layers of the
+        settled tower stay in the solver; the rest is frozen (static and asleep), which makes a
+        step several times cheaper. After every release the whole tower is dynamic again until
+        every block rests, so placement, disturbance and collapse are always judged with every
+        block dynamic. ``None`` keeps every block dynamic all the time (slowest, most faithful:
+        a hard knock on the top then also moves the lower layers at once).
+    :param sleeping: let resting blocks fall asleep (Bullet deactivation); contact wakes them.
+    :param gravity: (m/s^2)
+    """
+
+    time_step: float = 1.0 / 480.0
+    solver_iterations: int = 50
+    control_frequency: float = 24.0
+    block_friction: float = 0.7
+    dynamic_layers: int | None = 2
+    sleeping: bool = True
+    gravity: float = 9.81
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.time_step) and 1e-4 <= self.time_step <= 1.0 / 240.0):
+            raise ValueError(f"time_step must be in [1e-4, 1/240] s, got {self.time_step!r}")
+        if not (isinstance(self.solver_iterations, int) and 1 <= self.solver_iterations <= 500):
+            raise ValueError(f"solver_iterations must be an int in [1, 500], got {self.solver_iterations!r}")
+        if not (math.isfinite(self.control_frequency) and 1.0 <= self.control_frequency <= 0.5 / self.time_step):
+            raise ValueError(
+                f"control_frequency must be in [1, {0.5 / self.time_step:g}] Hz for time_step {self.time_step:g} s, "
+                f"got {self.control_frequency!r}"
+            )
+        if not (math.isfinite(self.block_friction) and 0.05 <= self.block_friction <= 2.0):
+            raise ValueError(f"block_friction must be in [0.05, 2], got {self.block_friction!r}")
+        if self.dynamic_layers is not None and not (isinstance(self.dynamic_layers, int) and self.dynamic_layers >= 1):
+            raise ValueError(f"dynamic_layers must be None or an int >= 1, got {self.dynamic_layers!r}")
+        if not (math.isfinite(self.gravity) and 0.0 <= self.gravity <= 20.0):
+            raise ValueError(f"gravity must be in [0, 20] m/s^2, got {self.gravity!r}")
+
+    @property
+    def substeps(self) -> int:
+        """Physics steps per control step."""
+        return max(1, round(1.0 / (self.control_frequency * self.time_step)))
+
+    @property
+    def control_dt(self) -> float:
+        """Simulated seconds per control step."""
+        return self.substeps * self.time_step
+
+    @classmethod
+    def preset(cls, name: str) -> "PhysicsConfig":
+        """Named fidelity presets: ``"fast"`` (default), ``"full"`` (no freezing), ``"precise"``
+        (1/1000 s, no freezing: the tower's drift halves, at about twice the cost of ``"full"``)."""
+        presets = {
+            "fast": cls(),
+            "full": cls(dynamic_layers=None),
+            "precise": cls(time_step=1.0 / 1000.0, solver_iterations=50, dynamic_layers=None),
+        }
+        if name not in presets:
+            raise ValueError(f"physics preset must be one of {sorted(presets)}, got {name!r}")
+        return presets[name]

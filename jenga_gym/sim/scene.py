@@ -1,0 +1,163 @@
+"""The whole scene: world, arm, suction, blocks, the feeder, and when to freeze the tower."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from jenga_gym.kinematics import ArmSpec
+from jenga_gym.sim.arm import Arm
+from jenga_gym.sim.blocks import Blocks
+from jenga_gym.sim.config import PhysicsConfig
+from jenga_gym.sim.suction import Suction
+from jenga_gym.sim.world import World
+from jenga_gym.tower import TowerLayout
+
+__all__ = ["FeederConfig", "JengaScene", "REST_SPEED"]
+
+REST_SPEED = 0.005  # m/s: a block slower than this rests (DESIGN.md section 5)
+_REST_ANGULAR_SPEED = 0.1  # rad/s: 3.75 mm/s at a block's end
+# Seeded noise of the blocks of a pre-built tower: well inside the 0.8 mm gap.
+_BUILT_NOISE_XY = 0.0003
+_BUILT_NOISE_YAW = math.radians(0.3)
+_SETTLE_TIME = 0.05  # s of physics letting a pre-built tower's contacts form
+
+
+@dataclass(frozen=True)
+class FeederConfig:
+    """The pick station: the next block lies flat on the table here.
+
+    :param position: nominal centre of the block on the table (x, y) (m)
+    :param yaw: nominal heading of its long axis (rad); default radial, pointing at the base
+    :param jitter_xy: half-width of the uniform position jitter (m)
+    :param jitter_yaw: half-width of the uniform yaw jitter (rad)
+    """
+
+    position: tuple[float, float] = (-0.25, 0.25)
+    yaw: float = math.atan2(0.25, -0.25)
+    jitter_xy: float = 0.01
+    jitter_yaw: float = math.radians(15.0)
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.jitter_xy) and 0.0 <= self.jitter_xy <= 0.03):
+            raise ValueError(f"feeder jitter_xy must be in [0, 0.03] m, got {self.jitter_xy!r}")
+        if not (math.isfinite(self.jitter_yaw) and 0.0 <= self.jitter_yaw <= math.radians(45)):
+            raise ValueError(f"feeder jitter_yaw must be in [0, 45] deg, got {math.degrees(self.jitter_yaw)!r} deg")
+        if len(self.position) != 2 or not all(math.isfinite(v) for v in self.position):
+            raise ValueError(f"feeder position must be two finite numbers (m), got {self.position!r}")
+
+
+class JengaScene:
+    """The arm, its suction cup and the blocks, stepped at the control rate.
+
+    Freezing (``PhysicsConfig.dynamic_layers``): while a block is handled, tower blocks more than
+    ``dynamic_layers`` layers below the top are static. Each release wakes the whole tower, which
+    then stays dynamic until every block rests, so whatever the release did is simulated with
+    every block in the solver.
+
+    :param spec: the arm
+    :param layout: the tower
+    :param physics: physics settings
+    :param feeder: the pick station
+    :param gui: open PyBullet's GUI
+    """
+
+    def __init__(self, spec: ArmSpec | None = None, layout: TowerLayout | None = None,
+                 physics: PhysicsConfig | None = None, feeder: FeederConfig | None = None, gui: bool = False):
+        self.spec = spec or ArmSpec()
+        self.layout = layout or TowerLayout()
+        self.physics = physics or PhysicsConfig()
+        self.feeder = feeder or FeederConfig()
+        self.world = World(self.physics, gui=gui)
+        self.arm = Arm(self.world, self.spec)
+        self.blocks = Blocks(self.world, self.layout.block)
+        self.suction = Suction(self.arm, self.blocks)
+        self.settling = False
+
+    # -- episode set-up -------------------------------------------------------------------
+    def reset(self, rng: np.random.Generator, built_blocks: int, arm_q: np.ndarray) -> None:
+        """A fresh world: the arm at ``arm_q``, the first ``built_blocks`` slots of the tower
+        filled (with sub-millimetre seeded noise) and settled."""
+        if not 0 <= built_blocks <= self.layout.n_blocks:
+            raise ValueError(f"built_blocks must be in [0, {self.layout.n_blocks}], got {built_blocks}")
+        self.world.reset()
+        self.blocks.clear()
+        self.suction.reset()
+        self.arm.load(arm_q)
+        for slot in range(built_blocks):
+            centre, yaw = self.layout.block_center(*self.layout.slot_of(slot))
+            centre[:2] += rng.uniform(-_BUILT_NOISE_XY, _BUILT_NOISE_XY, size=2)
+            self.blocks.spawn(centre, yaw + rng.uniform(-_BUILT_NOISE_YAW, _BUILT_NOISE_YAW))
+        for _ in range(max(1, round(_SETTLE_TIME / self.physics.time_step))):
+            self.world.step()
+        self.world.sim_time = 0.0
+        self.settling = False
+        self._freeze_settled()
+
+    def present_block(self, rng: np.random.Generator) -> int:
+        """The feeder puts the next block on the table. :return: its index"""
+        f = self.feeder
+        xy = np.asarray(f.position) + rng.uniform(-f.jitter_xy, f.jitter_xy, size=2)
+        yaw = f.yaw + rng.uniform(-f.jitter_yaw, f.jitter_yaw)
+        h = self.layout.block.height
+        return self.blocks.spawn((xy[0], xy[1], h / 2 + 1e-5), yaw)
+
+    # -- stepping -------------------------------------------------------------------------
+    def step(self, q_goal: np.ndarray, suction_on: bool) -> None:
+        """One control step: new servo goal and vacuum command, then the physics steps."""
+        self.arm.set_goal(q_goal)
+        if self.suction.set(suction_on):
+            self._wake_tower()
+        cfg = self.physics
+        setpoints = self.arm.plan_substeps(cfg.substeps, cfg.time_step)
+        for setpoint in setpoints:
+            self.arm.command(setpoint)
+            self.world.step()
+            if self.suction.on and self.suction.held is None:
+                self.suction.try_attach()
+        if self.settling and self.all_at_rest():
+            self.settling = False
+            self._freeze_settled()
+
+    def stand(self, duration: float) -> None:
+        """Let everything run for ``duration`` s with every block dynamic, the arm holding still."""
+        self._wake_tower()
+        setpoint = self.arm.setpoint
+        self.arm.setpoint_velocity = np.zeros(5)
+        for _ in range(round(duration / self.physics.time_step)):
+            self.arm.command(setpoint)
+            self.world.step()
+
+    def all_at_rest(self) -> bool:
+        """Every block slower than the rest speed."""
+        if not self.blocks.bodies:
+            return True
+        v, w = self.blocks.velocities()
+        return bool(np.all(np.linalg.norm(v, axis=1) < REST_SPEED) and np.all(np.linalg.norm(w, axis=1) < _REST_ANGULAR_SPEED))
+
+    def _wake_tower(self) -> None:
+        if self.blocks.frozen:
+            self.blocks.unfreeze_all()
+        self.settling = True
+
+    def _freeze_settled(self) -> None:
+        """Freeze the tower's blocks more than ``dynamic_layers`` layers below its top."""
+        layers = self.physics.dynamic_layers
+        if layers is None or not self.blocks.bodies:
+            return
+        positions, _ = self.blocks.poses()
+        cx, cy = self.layout.center
+        in_tower = np.hypot(positions[:, 0] - cx, positions[:, 1] - cy) < self.layout.block.length
+        if self.suction.held is not None:
+            in_tower[self.suction.held] = False
+        if not np.any(in_tower):
+            return
+        h = self.layout.block.height
+        top = positions[in_tower, 2].max()
+        below = in_tower & (positions[:, 2] < top - (layers - 0.5) * h)
+        self.blocks.freeze(np.flatnonzero(below))
+
+    def close(self) -> None:
+        self.world.close()

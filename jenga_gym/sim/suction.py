@@ -1,0 +1,89 @@
+"""The suction cup: a force-limited fixed constraint, made only when the cup touches a block's
+top face, removed on command. A held block can still be torn off, slip or hit things."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pybullet as p
+
+from jenga_gym.sim.arm import TOOL_LINK_INDEX, Arm
+from jenga_gym.sim.blocks import Blocks
+
+__all__ = ["Suction"]
+SUCTION_ERP = 0.8
+
+
+class Suction:
+    """Vacuum gripper on the tool link.
+
+    :param arm: the arm carrying the cup
+    :param blocks: what it can pick
+    :param max_force: holding force of the vacuum (N); a held block weighs about 0.17 N
+    :param max_tilt: largest angle between the contact normal and the vertical that still seals (rad)
+    """
+
+    def __init__(self, arm: Arm, blocks: Blocks, max_force: float = 10.0, max_tilt: float = math.radians(25)):
+        self.arm = arm
+        self.blocks = blocks
+        self.max_force = max_force
+        self._min_normal_z = math.cos(max_tilt)
+        self.on = False
+        self.held: int | None = None
+        self._constraint = -1
+
+    def reset(self) -> None:
+        self.on = False
+        self.held = None
+        self._constraint = -1
+
+    def set(self, on: bool) -> bool:
+        """Switch the vacuum. :return: True when this released a held block."""
+        self.on = bool(on)
+        if not self.on and self.held is not None:
+            p.removeConstraint(self._constraint, physicsClientId=self.arm.world.client)
+            self.held, self._constraint = None, -1
+            return True
+        return False
+
+    def try_attach(self) -> int | None:
+        """Seal onto a block whose top face the cup touches. :return: the block's index, or None."""
+        if not self.on or self.held is not None:
+            return None
+        c = self.arm.world.client
+        contacts = p.getContactPoints(bodyA=self.arm.body, linkIndexA=TOOL_LINK_INDEX, physicsClientId=c)
+        if not contacts:
+            return None
+        body_to_index = {b: i for i, b in enumerate(self.blocks.bodies)}
+        for contact in contacts:
+            index = body_to_index.get(contact[2])
+            # normalOnB points from the block to the cup: upward for a cup on a top face.
+            if index is not None and contact[7][2] >= self._min_normal_z:
+                self._attach(index)
+                return index
+        return None
+
+    def _attach(self, index: int) -> None:
+        c = self.arm.world.client
+        body = self.blocks.bodies[index]
+        tool_pos, tool_quat = self.arm.tool_pose()
+        block_pos, block_quat = p.getBasePositionAndOrientation(body, physicsClientId=c)
+        # Hold the block where it is relative to the cup: a sloppy pick stays sloppy.
+        inv_pos, inv_quat = p.invertTransform(tool_pos, tool_quat)
+        rel_pos, rel_quat = p.multiplyTransforms(inv_pos, inv_quat, block_pos, block_quat)
+        self._constraint = p.createConstraint(
+            self.arm.body, TOOL_LINK_INDEX, body, -1, p.JOINT_FIXED, (0, 0, 0),
+            parentFramePosition=rel_pos, childFramePosition=(0, 0, 0),
+            parentFrameOrientation=rel_quat, childFrameOrientation=(0, 0, 0, 1), physicsClientId=c,
+        )
+        p.changeConstraint(self._constraint, maxForce=self.max_force, erp=SUCTION_ERP, physicsClientId=c)
+        self.held = index
+
+    @property
+    def holding(self) -> bool:
+        return self.held is not None
+
+    def state(self) -> np.ndarray:
+        """(vacuum on, block held) as floats."""
+        return np.array([float(self.on), float(self.held is not None)])

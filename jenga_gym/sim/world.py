@@ -1,0 +1,96 @@
+"""The PyBullet client: one per environment. Every other sim module goes through it."""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+import pybullet as p
+
+from jenga_gym.sim.config import PhysicsConfig
+
+__all__ = ["World", "Camera"]
+
+TABLE_HALF_EXTENTS = (0.6, 0.6, 0.02)  # m: the table top is z = 0
+
+
+class Camera:
+    """A fixed camera looking at the arm, the feeder and the tower.
+
+    :param eye: camera position (m)
+    :param target: point looked at (m)
+    :param fov: vertical field of view (deg)
+    """
+
+    def __init__(self, eye=(0.55, -0.35, 0.55), target=(-0.06, 0.22, 0.12), fov: float = 50.0):
+        self.view = p.computeViewMatrix(eye, target, (0, 0, 1))
+        self.fov = fov
+
+    def render(self, client: int, width: int, height: int) -> np.ndarray:
+        projection = p.computeProjectionMatrixFOV(self.fov, width / height, 0.02, 5.0)
+        _, _, rgba, _, _ = p.getCameraImage(
+            width, height, self.view, projection, renderer=p.ER_TINY_RENDERER, physicsClientId=client
+        )
+        return np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)[..., :3].copy()
+
+
+class World:
+    """A PyBullet physics client with the table, stepped with :class:`PhysicsConfig`.
+
+    :param physics: time step, solver settings, friction
+    :param gui: open the PyBullet GUI instead of DIRECT (needs a display)
+    """
+
+    def __init__(self, physics: PhysicsConfig | None = None, gui: bool = False):
+        self.physics = physics or PhysicsConfig()
+        if gui and not os.environ.get("DISPLAY"):
+            # PyBullet's GUI ends the whole process when it finds no X server: refuse first.
+            raise RuntimeError("render_mode='human' opens the PyBullet GUI, which needs a display; $DISPLAY is not set")
+        self.client = p.connect(p.GUI if gui else p.DIRECT)
+        if self.client < 0:
+            raise RuntimeError("could not connect to PyBullet" + (" GUI (is there a display?)" if gui else ""))
+        self.gui = gui
+        self.sim_time = 0.0
+        self.camera = Camera()
+        self.table = -1
+
+    def reset(self) -> None:
+        """Empty the world and set it up again: a fresh world makes episodes reproducible."""
+        c = self.client
+        p.resetSimulation(physicsClientId=c)
+        cfg = self.physics
+        p.setPhysicsEngineParameter(
+            fixedTimeStep=cfg.time_step,
+            numSolverIterations=cfg.solver_iterations,
+            warmStartingFactor=1.0,  # needed for tall stacks (DESIGN.md section 3)
+            deterministicOverlappingPairs=1,
+            physicsClientId=c,
+        )
+        p.setGravity(0, 0, -cfg.gravity, physicsClientId=c)
+        shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=TABLE_HALF_EXTENTS, physicsClientId=c)
+        visual = p.createVisualShape(
+            p.GEOM_BOX, halfExtents=TABLE_HALF_EXTENTS, rgbaColor=(0.55, 0.6, 0.65, 1), physicsClientId=c
+        )
+        self.table = p.createMultiBody(
+            0, shape, visual, basePosition=(0, 0.1, -TABLE_HALF_EXTENTS[2]), physicsClientId=c
+        )
+        p.changeDynamics(self.table, -1, lateralFriction=cfg.block_friction, restitution=0.0, physicsClientId=c)
+        self.sim_time = 0.0
+
+    def step(self) -> None:
+        p.stepSimulation(physicsClientId=self.client)
+        self.sim_time += self.physics.time_step
+
+    def render(self, width: int = 480, height: int = 480) -> np.ndarray:
+        """An RGB frame (height, width, 3) uint8 from the fixed camera."""
+        return self.camera.render(self.client, width, height)
+
+    @property
+    def connected(self) -> bool:
+        return self.client >= 0 and p.isConnected(self.client)
+
+    def close(self) -> None:
+        if self.client >= 0:
+            if p.isConnected(self.client):
+                p.disconnect(self.client)
+            self.client = -1
