@@ -23,6 +23,7 @@ _APPROACH = 0.04  # m above a block's top before going down to it
 _CLEARANCE = 0.03  # m between the held block and the tower's top while carrying
 _RELEASE_HEIGHT = 0.0012  # m: the block's bottom above its support when let go
 _SLOW = 0.004  # m per step in the last centimetres of a descent
+_TOWER_RADIUS = 0.09  # m around the target slot inside which the tool keeps above the tower
 _Q5_LIMIT = math.pi / 2
 
 
@@ -132,6 +133,11 @@ class ScriptedExpert:
             yaw = _yaw_in_range(block_yaw + grasp, q1_pick)
             xy_err = math.hypot(*(tool[:2] - top[:2]))
             yaw_err = abs(math.remainder(tool_yaw - yaw, math.pi))
+            if xy_err > 0.01 and math.hypot(*(tool[:2] - slot[:2])) < _TOWER_RADIUS:
+                # Over the tower (just after a placement): clear its top before moving sideways.
+                if tool[2] < carry_z - 0.005:
+                    return np.array([tool[0], tool[1], carry_z + 0.005]), tool_yaw, False, fast
+                return np.array([top[0], top[1], carry_z + 0.005]), yaw, False, fast
             if xy_err > 0.003 or yaw_err > math.radians(3):
                 if tool[2] < top[2] + _APPROACH - 0.01 and xy_err > 0.01:
                     return np.array([tool[0], tool[1], top[2] + _APPROACH + 0.01]), yaw, False, fast
