@@ -57,6 +57,8 @@ class ScriptedExpert:
         self.spec = spec or ArmSpec()
         self._scale = ACTION_SCALES[action_mode]
 
+    _YAW_STEP = 0.15  # rad per step
+
     @classmethod
     def for_env(cls, env) -> "ScriptedExpert":
         """The expert matching an environment (or vector environment) of ``JengaTower-v0``."""
@@ -78,24 +80,24 @@ class ScriptedExpert:
     # -- one environment ------------------------------------------------------------------
     def _act(self, o: np.ndarray) -> np.ndarray:
         waypoint, yaw, suction, max_step = self._plan(o)
+        # One step along the straight line from the commanded tool target to the waypoint.
+        command = obs_field(o, "target_tool_position")
+        cmd_yaw = math.atan2(*obs_field(o, "target_tool_yaw_cos_sin")[::-1])
+        delta = waypoint - command
+        norm = float(np.linalg.norm(delta))
+        if norm > max_step:
+            delta *= max_step / norm
+        dyaw = _wrap(yaw - cmd_yaw)
+        dyaw = min(max(dyaw, -self._YAW_STEP), self._YAW_STEP)
         if self.action_mode == "cartesian":
-            command = obs_field(o, "target_tool_position")
-            cmd_yaw = math.atan2(*obs_field(o, "target_tool_yaw_cos_sin")[::-1])
-            delta = waypoint - command
-            norm = float(np.linalg.norm(delta))
-            if norm > max_step:
-                delta *= max_step / norm
-            dyaw = _wrap(yaw - cmd_yaw)
             action = np.concatenate([delta, [dyaw]]) / self._scale
         else:
             goal = obs_field(o, "joint_goal")
-            q = self._ik(waypoint, yaw, goal)
-            action = (q - goal) / self._scale
-            # Limit the tool's step in joint mode too: scale the whole joint delta together.
-            tool = obs_field(o, "target_tool_position")
-            dist = float(np.linalg.norm(waypoint - tool))
-            if dist > max_step:
-                action *= max_step / dist
+            action = (self._ik(command + delta, cmd_yaw + dyaw, goal) - goal) / self._scale
+            # Scale the joint step as a whole so the tool keeps to the line.
+            worst = float(np.max(np.abs(action)))
+            if worst > 1.0:
+                action /= worst
         action = np.clip(action, -1.0, 1.0)
         return np.append(action, 1.0 if suction else -1.0).astype(np.float32)
 
@@ -138,8 +140,9 @@ class ScriptedExpert:
                 if tool[2] < carry_z - 0.005:
                     return np.array([tool[0], tool[1], carry_z + 0.005]), tool_yaw, False, fast
                 return np.array([top[0], top[1], carry_z + 0.005]), yaw, False, fast
-            if xy_err > 0.003 or yaw_err > math.radians(3):
-                if tool[2] < top[2] + _APPROACH - 0.01 and xy_err > 0.01:
+            descending = tool[2] < top[2] + _APPROACH - 0.01
+            if xy_err > (0.006 if descending else 0.003) or yaw_err > math.radians(3):
+                if descending and xy_err > 0.01:
                     return np.array([tool[0], tool[1], top[2] + _APPROACH + 0.01]), yaw, False, fast
                 return np.array([top[0], top[1], top[2] + _APPROACH]), yaw, False, fast
             # Above the block: go down onto it with the vacuum on; contact seals the cup.
@@ -158,7 +161,8 @@ class ScriptedExpert:
         place = slot - rotated + np.array([0.0, 0.0, _RELEASE_HEIGHT])
         xy_err = math.hypot(*(tool[:2] - place[:2]))
         yaw_err = abs(math.remainder(tool_yaw - place_yaw, math.pi))
-        if xy_err > 0.004 or yaw_err > math.radians(2):
+        descending = tool[2] < carry_z - 0.01 and xy_err < 0.01
+        if xy_err > (0.008 if descending else 0.004) or yaw_err > math.radians(2):
             if tool[2] < lift_z - 0.01 and xy_err > 0.01:
                 return np.array([tool[0], tool[1], lift_z]), place_yaw, True, fast
             return np.array([place[0], place[1], max(carry_z, place[2])]), place_yaw, True, fast
