@@ -22,7 +22,7 @@ class Camera:
     :param fov: vertical field of view (deg)
     """
 
-    def __init__(self, eye=(0.55, -0.35, 0.55), target=(-0.06, 0.22, 0.12), fov: float = 50.0):
+    def __init__(self, eye=(0.42, 0.98, 0.58), target=(-0.08, 0.17, 0.17), fov: float = 50.0):
         self.view = p.computeViewMatrix(eye, target, (0, 0, 1))
         self.fov = fov
 

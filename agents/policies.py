@@ -1,0 +1,106 @@
+"""Every policy behind one ``predict`` interface: scripted, random, or a saved SB3 model."""
+
+from __future__ import annotations
+
+import json
+import zipfile
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+from agents.scripted import ScriptedExpert
+
+__all__ = ["ALGOS", "RandomPolicy", "load_policy", "algo_of_model", "load_model"]
+
+
+def _algos() -> dict:
+    from sb3_contrib import TQC
+    from stable_baselines3 import DDPG, PPO, SAC, TD3
+
+    return {"sac": SAC, "td3": TD3, "ddpg": DDPG, "ppo": PPO, "tqc": TQC}
+
+
+ALGOS = ("sac", "td3", "ddpg", "ppo", "tqc")
+
+
+class RandomPolicy:
+    """Uniform random actions from the action space, seeded.
+
+    :param action_space: the environment's action space
+    :param seed: seed of the sampler
+    """
+
+    def __init__(self, action_space: gym.spaces.Box, seed: int | None = 0):
+        self.action_space = action_space
+        self.action_space.seed(seed)
+
+    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
+        obs = observation["observation"] if isinstance(observation, dict) else observation
+        if np.ndim(obs) > 1:
+            return np.stack([self.action_space.sample() for _ in range(len(obs))]), state
+        return self.action_space.sample(), state
+
+
+def algo_of_model(path: str | Path) -> str:
+    """The algorithm a Stable-Baselines3 ``.zip`` was saved by, read from the file itself."""
+    path = Path(path)
+    try:
+        with zipfile.ZipFile(path) as archive:
+            data = json.loads(archive.read("data"))
+    except FileNotFoundError:
+        raise FileNotFoundError(f"model file {str(path)!r} does not exist") from None
+    except (zipfile.BadZipFile, KeyError, json.JSONDecodeError) as exc:
+        raise ValueError(f"{str(path)!r} is not a readable Stable-Baselines3 model (.zip with 'data'): {exc}") from None
+    module = str(data.get("policy_class", {}).get("__module__", ""))
+    for name in ALGOS:
+        if f".{name}." in module:
+            return name
+    raise ValueError(f"cannot tell the algorithm of {str(path)!r} (policy module {module!r}); pass --algo")
+
+
+def load_model(path: str | Path, algo: str | None = None, env: gym.Env | None = None):
+    """Load an SB3 model, checking that it was trained on ``env``'s spaces."""
+    algo = algo or algo_of_model(path)
+    if algo not in ALGOS:
+        raise ValueError(f"algo must be one of {list(ALGOS)}, got {algo!r}")
+    cls = _algos()[algo]
+    try:
+        model = cls.load(str(path), device="cpu")
+    except FileNotFoundError:
+        raise FileNotFoundError(f"model file {str(path)!r} does not exist") from None
+    except (zipfile.BadZipFile, KeyError, ValueError, RuntimeError, EOFError) as exc:
+        raise ValueError(f"cannot load {str(path)!r} as a {algo.upper()} model: {exc}") from None
+    if env is not None:
+        _check_spaces(model, env, path)
+    return model
+
+
+def _check_spaces(model, env: gym.Env, path) -> None:
+    def describe(space) -> str:
+        if isinstance(space, gym.spaces.Dict):
+            return "Dict(" + ", ".join(f"{k}: {v.shape}" for k, v in space.spaces.items()) + ")"
+        return f"{type(space).__name__}{space.shape}"
+
+    env_obs, env_act = env.observation_space, env.action_space
+    same_obs = describe(model.observation_space) == describe(env_obs)
+    same_act = describe(model.action_space) == describe(env_act)
+    if not (same_obs and same_act):
+        raise ValueError(
+            f"model {str(path)!r} was trained on observation {describe(model.observation_space)}, action "
+            f"{describe(model.action_space)}; this environment has observation {describe(env_obs)}, action "
+            f"{describe(env_act)} (check action_mode and the environment version)"
+        )
+
+
+def load_policy(spec: str, env: gym.Env, algo: str | None = None, seed: int = 0):
+    """``"scripted"``, ``"random"`` or the path of a saved SB3 model, ready to ``predict``."""
+    if spec == "scripted":
+        return ScriptedExpert(env.unwrapped.action_mode)
+    if spec == "random":
+        return RandomPolicy(env.action_space, seed)
+    if not Path(spec).exists() and Path(spec + ".zip").exists():
+        spec = spec + ".zip"
+    if not Path(spec).exists():
+        raise FileNotFoundError(f"policy {spec!r} is neither 'scripted', 'random' nor an existing model file")
+    return load_model(spec, algo, env)
