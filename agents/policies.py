@@ -65,8 +65,11 @@ def load_model(path: str | Path, algo: str | None = None, env: gym.Env | None = 
     if algo not in ALGOS:
         raise ValueError(f"algo must be one of {list(ALGOS)}, got {algo!r}")
     cls = _algos()[algo]
+    # For acting, a tiny plain buffer: HER's wants an environment and the trained size would
+    # allocate hundreds of MB.
+    small_buffer = {"replay_buffer_class": None, "replay_buffer_kwargs": {}, "buffer_size": 1}
     try:
-        model = cls.load(str(path), device="cpu")
+        model = cls.load(str(path), device="cpu", custom_objects=small_buffer if algo != "ppo" else None)
     except FileNotFoundError:
         raise FileNotFoundError(f"model file {str(path)!r} does not exist") from None
     except (zipfile.BadZipFile, KeyError, ValueError, RuntimeError, EOFError) as exc:

@@ -451,3 +451,30 @@ def _save_png(fig: Figure, path: Path, dpi: int) -> None:
     buffer.seek(0)
     with Image.open(buffer) as image:
         image.convert("RGB").quantize(colors=256, method=Image.Quantize.FASTOCTREE).save(path, optimize=True)
+
+
+def plot_learning_curve(curves: dict[str, tuple[np.ndarray, np.ndarray]], expert_rate: float | None = None,
+                        title: str = "JengaTower-v0, single-block placement") -> Figure:
+    """Evaluation success rate against training steps.
+
+    :param curves: label -> (timesteps (n,), successes (n, episodes) of 0/1)
+    :param expert_rate: the scripted expert's success rate, drawn as a reference line
+    """
+    fig = Figure(figsize=(6.4, 3.8))
+    ax = fig.add_subplot()
+    for label, (steps, successes) in curves.items():
+        successes = np.asarray(successes, dtype=float).reshape(len(steps), -1)
+        mean = successes.mean(axis=1)
+        half = 1.96 * np.sqrt(np.clip(mean * (1 - mean), 1e-12, None) / successes.shape[1])
+        ax.plot(steps, mean, marker="o", ms=3, label=label)
+        ax.fill_between(steps, np.clip(mean - half, 0, 1), np.clip(mean + half, 0, 1), alpha=0.2)
+    if expert_rate is not None:
+        ax.axhline(expert_rate, color="k", ls="--", lw=1, label="scripted expert")
+    ax.set_xlabel("training steps")
+    ax.set_ylabel("success rate (eval episodes)")
+    ax.set_ylim(-0.02, 1.02)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="lower right", fontsize=8)
+    ax.set_title(title)
+    fig.tight_layout()
+    return fig

@@ -1,0 +1,14 @@
+# PPO is on-policy: no HER; the dense reward gives it a gradient to follow.
+JengaTower-v0:
+  n_timesteps: 1000000
+  n_envs: 2
+  env_kwargs: {action_mode: cartesian, blocks_per_episode: 1, start_layers: random, reward_type: dense}
+  policy: MultiInputPolicy
+  n_steps: 1024
+  batch_size: 256
+  n_epochs: 10
+  gamma: 0.98
+  gae_lambda: 0.95
+  learning_rate: 0.0003
+  ent_coef: 0.0
+  policy_kwargs: {net_arch: [256, 256]}
