@@ -9,7 +9,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from jenga_gym.kinematics import ArmSpec, UnreachableError, forward_kinematics, inverse_kinematics, tool_yaw
+from jenga_gym.kinematics import ArmSpec, UnreachableError, forward_kinematics, inverse_kinematics
 from jenga_gym.sim.config import PhysicsConfig
 from jenga_gym.sim.scene import FeederConfig, JengaScene
 from jenga_gym.success import CRITERIA, block_yaw, goal_errors, yaw_error
@@ -58,6 +58,7 @@ for _name, _size in OBSERVATION_LAYOUT:
     _OBS_SLICES[_name] = slice(_offset, _offset + _size)
     _offset += _size
 OBS_SIZE = _offset
+GOAL_SIZE = 6  # x, y, z (m), cos 2 yaw, sin 2 yaw, settled (1 when unheld and resting, tower undisturbed)
 
 
 def obs_field(observation: np.ndarray, name: str) -> np.ndarray:
@@ -93,7 +94,7 @@ class JengaTowerEnv(gym.Env):
     q5 would leave its limits, so a step never raises for a reachable-but-clipped request.
 
     **Observation space** ``Dict``: ``observation`` ``Box(73,)``, ``achieved_goal`` and
-    ``desired_goal`` ``Box(5,)`` (Gymnasium-Robotics goal convention).
+    ``desired_goal`` ``Box(6,)`` (Gymnasium-Robotics goal convention).
 
     ============================  ====  ===================================================
     observation field             size  meaning (SI units, world frame = arm base frame {0})
@@ -115,12 +116,14 @@ class JengaTowerEnv(gym.Env):
                                         dx, dy, dz of the block from its slot (m))
     ============================  ====  ===================================================
 
-    ``achieved_goal`` is the current block's ``(x, y, z, cos 2 yaw, sin 2 yaw)``,
-    ``desired_goal`` the same for its slot.
+    ``achieved_goal`` is the current block's ``(x, y, z, cos 2 yaw, sin 2 yaw, settled)`` with
+    ``settled`` 1 when it is unheld and at rest and no other tower block moved > 5 mm;
+    ``desired_goal`` is its slot's, with ``settled`` 1.
 
     **Rewards** (``compute_reward(achieved_goal, desired_goal, info)`` equals the step's reward,
-    vectorised, so ``HerReplayBuffer`` works). A block *counts* when it is within 5 mm x-y, 3 mm z
-    and 5 deg yaw of the goal, unheld and at rest, and no other tower block moved > 5 mm:
+    vectorised, so ``HerReplayBuffer`` works; the sparse reward needs nothing from ``info``). A
+    block *counts* when it is within 5 mm x-y, 3 mm z and 5 deg yaw of the goal, and settled
+    when the goal asks for it:
 
     - ``"sparse"``: 0 when the block counts, else -1.
     - ``"dense"``: ``-|p_block - p_goal| - 0.01 yaw_error - 0.5 reach`` plus 1 when the block
@@ -207,7 +210,7 @@ class JengaTowerEnv(gym.Env):
         self._q_min = np.array(self.spec_arm.q_min)
         self._q_max = np.array(self.spec_arm.q_max)
         self.action_space = spaces.Box(-1.0, 1.0, shape=(len(self._scale) + 1,), dtype=np.float32)
-        goal_box = spaces.Box(-np.inf, np.inf, shape=(5,), dtype=np.float32)
+        goal_box = spaces.Box(-np.inf, np.inf, shape=(GOAL_SIZE,), dtype=np.float32)
         self.observation_space = spaces.Dict(
             {
                 "observation": spaces.Box(-np.inf, np.inf, shape=(OBS_SIZE,), dtype=np.float32),
@@ -218,6 +221,7 @@ class JengaTowerEnv(gym.Env):
         positions, _ = self.layout.all_slot_poses()
         self._slot_centres = positions - np.array([0.0, 0.0, self.layout.block.height / 2])
         self._slot_block: dict[int, int] = {}
+        self._goal_cache: tuple[np.ndarray, np.ndarray, float] | None = None
         self._reset_done = False
 
     # -- Gymnasium API --------------------------------------------------------------------
@@ -242,8 +246,8 @@ class JengaTowerEnv(gym.Env):
         self._start_block(rng)
         self._reset_done = True
         self._read_state()
-        info = self._info(self._judge())
-        return self._observation(), info
+        judged = self._judge()
+        return self._observation(judged["block_settled"]), self._info(judged)
 
     def step(self, action):
         if not self._reset_done:
@@ -274,7 +278,7 @@ class JengaTowerEnv(gym.Env):
                 if self._episode_slots[-1] == self.layout.n_blocks - 1:
                     self._tower_stood = self._stand_test()
         truncated = not terminated and self._steps >= self.max_episode_steps
-        obs = self._observation()
+        obs = self._observation(judged["block_settled"])
         info = self._info(judged)
         reward = float(self.compute_reward(obs["achieved_goal"], obs["desired_goal"], info))
         if self.render_mode == "human":
@@ -284,8 +288,10 @@ class JengaTowerEnv(gym.Env):
     def compute_reward(self, achieved_goal, desired_goal, info) -> np.ndarray | float:
         """Reward of reaching ``achieved_goal`` when ``desired_goal`` was asked, vectorised over a
         leading batch (``info`` a dict, or a sequence of dicts as HerReplayBuffer passes)."""
+        achieved_goal, desired_goal = np.asarray(achieved_goal), np.asarray(desired_goal)
         xy, z, yaw = goal_errors(achieved_goal, desired_goal)
-        settled = _info_field(info, "block_settled", np.shape(xy))
+        # A goal asking for a settled block needs one; a relabelled goal of a held block does not.
+        settled = (achieved_goal[..., 5] >= 0.5) | (desired_goal[..., 5] < 0.5)
         counts = self.criteria.within(xy, z, yaw) & settled
         if self.reward_type == "sparse":
             reward = counts.astype(np.float64) - 1.0
@@ -398,7 +404,7 @@ class JengaTowerEnv(gym.Env):
         if self.action_mode == "joint":
             lead = np.clip(goal + delta - self._q, -_MAX_JOINT_LEAD, _MAX_JOINT_LEAD)
             return np.clip(self._q + lead, self._q_min, self._q_max)
-        target = forward_kinematics(goal, self.spec_arm)[:3, 3]
+        target, goal_yaw = self._goal_pose()
         new = target + delta[:3]
         lead = new - self._tool_pos
         norm = float(np.linalg.norm(lead))
@@ -406,10 +412,19 @@ class JengaTowerEnv(gym.Env):
             new = self._tool_pos + lead * (_MAX_LEAD / norm)
         new[2] = max(new[2], _Z_MIN)
         q = self._reachable_q(target, new)
-        yaw = float(tool_yaw(goal)) + delta[3]
+        yaw = goal_yaw + delta[3]
         q5 = math.remainder(math.pi / 2 + q[0] - yaw, 2 * math.pi)
         q[4] = min(max(q5, self._q_min[4]), self._q_max[4])
         return q
+
+    def _goal_pose(self) -> tuple[np.ndarray, float]:
+        """Tool position and heading at the servos' goal (forward kinematics, cached per goal)."""
+        goal = self.scene.arm.goal
+        cached = self._goal_cache
+        if cached is None or not np.array_equal(cached[0], goal):
+            T = forward_kinematics(goal, self.spec_arm)
+            cached = self._goal_cache = (goal.copy(), T[:3, 3].copy(), math.atan2(T[1, 0], T[0, 0]))
+        return cached[1], cached[2]
 
     def _reachable_q(self, start: np.ndarray, end: np.ndarray) -> np.ndarray:
         """Top-down IK of ``end``, or of the last reachable point on the segment from ``start``."""
@@ -435,18 +450,17 @@ class JengaTowerEnv(gym.Env):
         except UnreachableError:
             return None
 
-    def _observation(self) -> dict[str, np.ndarray]:
+    def _observation(self, settled: bool) -> dict[str, np.ndarray]:
         b = self._block
         pos, quat = self._positions[b], self._quats[b]
         byaw = float(block_yaw(quat))
         up_z = 1.0 - 2.0 * (quat[0] ** 2 + quat[1] ** 2)
-        goal_T = forward_kinematics(self.scene.arm.goal, self.spec_arm)
-        goal_yaw = math.atan2(goal_T[1, 0], goal_T[0, 0])
+        goal_position, goal_yaw = self._goal_pose()
         slot_doubled = _doubled(self._slot_yaw)
         parts = [
             self._q, self._qd, self.scene.arm.goal,
             self._tool_pos, (math.cos(self._tool_yaw), math.sin(self._tool_yaw)),
-            goal_T[:3, 3], (math.cos(goal_yaw), math.sin(goal_yaw)),
+            goal_position, (math.cos(goal_yaw), math.sin(goal_yaw)),
             self.scene.suction.state(),
             pos, _doubled(byaw), (up_z,), self._block_velocity,
             pos - self._tool_pos, _doubled(byaw - self._tool_yaw),
@@ -454,8 +468,8 @@ class JengaTowerEnv(gym.Env):
             self._tower_top(),
         ]
         observation = np.concatenate([np.asarray(x, dtype=np.float64).ravel() for x in parts]).astype(np.float32)
-        achieved = np.concatenate([pos, _doubled(byaw)]).astype(np.float32)
-        desired = np.concatenate([self._slot_center, slot_doubled]).astype(np.float32)
+        achieved = np.concatenate([pos, _doubled(byaw), [float(settled)]]).astype(np.float32)
+        desired = np.concatenate([self._slot_center, slot_doubled, [1.0]]).astype(np.float32)
         return {"observation": observation, "achieved_goal": achieved, "desired_goal": desired}
 
     def _tower_top(self) -> np.ndarray:
@@ -473,6 +487,12 @@ class JengaTowerEnv(gym.Env):
 
 def _info_field(info, key: str, shape: tuple[int, ...]) -> np.ndarray:
     """``info[key]`` as an array of ``shape``, for one info dict or a batch of them."""
-    if isinstance(info, dict):
-        return np.broadcast_to(np.asarray(info[key]), shape)
-    return np.asarray([i[key] for i in np.ravel(info)]).reshape(shape)
+    try:
+        if isinstance(info, dict):
+            return np.broadcast_to(np.asarray(info[key]), shape)
+        return np.asarray([i[key] for i in np.ravel(info)]).reshape(shape)
+    except KeyError:
+        raise KeyError(
+            f"the dense reward needs info[{key!r}]; with HerReplayBuffer pass replay_buffer_kwargs "
+            "copy_info_dict=True, or use reward_type='sparse'"
+        ) from None

@@ -37,6 +37,8 @@ class Arm:
         self._q_max = np.array(self.spec.q_max)
         self._v_max = np.array(self.spec.velocity_limits)
         self._forces = list(self.spec.effort_limits)
+        self._gains = [position_gain] * 5
+        self._velocity_list = [0.0] * 5
         self.body = -1
 
     def load(self, q: np.ndarray) -> None:
@@ -53,6 +55,7 @@ class Arm:
             p.resetJointState(self.body, j, q[j], 0.0, physicsClientId=self.world.client)
         self.setpoint = q.copy()
         self.setpoint_velocity = np.zeros(5)
+        self._velocity_list = [0.0] * 5
         self.goal = q.copy()
 
     def set_goal(self, q_goal: np.ndarray) -> None:
@@ -63,7 +66,7 @@ class Arm:
         """Advance the setpoint toward the goal for one control step of ``n`` physics steps:
         speed and acceleration limited, slowing down to stop at the goal.
 
-        :return: setpoints for each physics step, shape (n, 5)
+        :return: setpoints for each physics step, n lists of 5
         """
         T = n * dt
         err = self.goal - self.setpoint
@@ -81,14 +84,15 @@ class Arm:
         steps = self.setpoint + np.outer(np.arange(1, n + 1) * dt, v)
         self.setpoint = steps[-1].copy()
         self.setpoint_velocity = v
-        return steps
+        self._velocity_list = v.tolist()
+        return steps.tolist()  # lists: PyBullet converts them faster than numpy rows
 
     def command(self, setpoint: np.ndarray) -> None:
         """Servo targets for the next physics step."""
         p.setJointMotorControlArray(
             self.body, JOINT_INDICES, p.POSITION_CONTROL, targetPositions=setpoint,
-            targetVelocities=self.setpoint_velocity, forces=self._forces,
-            positionGains=[self.position_gain] * 5, physicsClientId=self.world.client,
+            targetVelocities=self._velocity_list, forces=self._forces,
+            positionGains=self._gains, physicsClientId=self.world.client,
         )
 
     def joint_state(self) -> tuple[np.ndarray, np.ndarray]:

@@ -11,6 +11,8 @@ from jenga_gym.urdf import block_urdf, urdf_file
 
 __all__ = ["Blocks"]
 
+_DEFAULT_GROUP, _FROZEN_GROUP, _ALL = 1, 2, 0xFFFF
+
 
 class Blocks:
     """Every block in the world, indexed in the order they were spawned.
@@ -76,8 +78,12 @@ class Blocks:
         for i in indices:
             if i not in self.frozen:
                 p.changeDynamics(self.bodies[i], -1, mass=0.0, physicsClientId=c)
-                # Asleep, a static body also skips the per-step bounding-box update.
+                # Asleep, a static body also skips the per-step bounding-box update; in its own
+                # collision group it makes no contacts with the other frozen blocks (their
+                # hundreds of contact points would still cost solver set-up time).
                 p.changeDynamics(self.bodies[i], -1, activationState=p.ACTIVATION_STATE_SLEEP, physicsClientId=c)
+                p.setCollisionFilterGroupMask(self.bodies[i], -1, _FROZEN_GROUP, _ALL & ~_FROZEN_GROUP,
+                                              physicsClientId=c)
                 self.frozen.add(i)
 
     def unfreeze_all(self) -> None:
@@ -85,6 +91,7 @@ class Blocks:
         c = self.world.client
         mass, inertia = self.spec.mass, self.spec.inertia
         for i in sorted(self.frozen):
+            p.setCollisionFilterGroupMask(self.bodies[i], -1, _DEFAULT_GROUP, _ALL, physicsClientId=c)
             p.changeDynamics(self.bodies[i], -1, mass=mass, localInertiaDiagonal=inertia,
                              activationState=p.ACTIVATION_STATE_WAKE_UP, physicsClientId=c)
         self.frozen = set()

@@ -90,6 +90,8 @@ class JengaScene:
             centre, yaw = self.layout.block_center(*self.layout.slot_of(slot))
             centre[:2] += rng.uniform(-_BUILT_NOISE_XY, _BUILT_NOISE_XY, size=2)
             self.blocks.spawn(centre, yaw + rng.uniform(-_BUILT_NOISE_YAW, _BUILT_NOISE_YAW))
+        # Freeze first: the layers that will be frozen anyway need not settle.
+        self._freeze_settled()
         for _ in range(max(1, round(_SETTLE_TIME / self.physics.time_step))):
             self.world.step()
         self.world.sim_time = 0.0

@@ -1,0 +1,335 @@
+"""Benchmark: JengaTower-v0 environment speed, against panda-gym's PandaPickAndPlace-v3.
+
+``python bench/env_speed.py [--steps N] [--repeat R] [--seed S] [--skip-panda] [--tower-steps M]``
+
+panda-gym is optional (``pip install -e '.[bench]'``, i.e. ``panda-gym==3.0.7``; it adds only scipy
+and leaves gymnasium, pybullet and numpy as they are). Without it, or with ``--skip-panda``, the
+baseline column is left out.
+
+Measured in one run (absolute rates drift with machine load: compare the ratios):
+
+1. The single-block task ``gym.make("JengaTower-v0", start_layers="random")`` for both action modes
+   (cartesian and joint), driven by random actions (``action_space`` seeded with S) and by
+   :class:`agents.scripted.ScriptedExpert`: N env steps per measurement, episodes ending and
+   resetting as they happen, so the reset cost is included in the rate (its share is shown). Each
+   measurement starts from ``reset(seed=S + round)``, outside the clock. The reset alone is timed
+   separately (random start layers, and the extremes 0 and 17 layers).
+2. ``PandaPickAndPlace-v3`` (``control_type="ee"``, random actions, its own 50-step time limit) as
+   the baseline, in the same rounds. Each round runs every configuration once, in an order rotated
+   from round to round (A B C .. / B C .. A / ..), so load drift hits every configuration alike;
+   rates are medians over R rounds, and "x panda" is the median over rounds of the rate divided by
+   panda's rate in the same round.
+3. The whole-tower figure: simulated seconds per wall second while the expert places the last three
+   blocks on a 17-layer tower, ``gym.make("JengaTower-v0", blocks_per_episode=3, start_layers=17)``,
+   for the physics presets "fast" and "full" (interleaved, R rounds, one episode of at most M steps
+   each, reset outside the clock; sim time from ``info["sim_time"]``). The third block completes the
+   54-block tower, so the 2 s stand test with every block dynamic is part of the episode.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import ctypes
+import importlib.metadata
+import os
+import platform
+import statistics
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run from a checkout without installing
+
+
+def _libc_fflush() -> None:
+    try:
+        ctypes.CDLL(None).fflush(None)
+    except (OSError, AttributeError):
+        pass
+
+
+@contextlib.contextmanager
+def quiet_stdout():
+    """Silence C-level prints on fds 1 and 2 (PyBullet's build banner on stderr, panda-gym's connect
+    options on stdout) around imports and ``gym.make``; Python exceptions still show afterwards."""
+    sys.stdout.flush()
+    sys.stderr.flush()
+    saved = (os.dup(1), os.dup(2))
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, 1)
+        os.dup2(devnull, 2)
+        yield
+    finally:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        _libc_fflush()  # C stdio buffers (a pipe is fully buffered) must empty while the fds point to /dev/null
+        os.dup2(saved[0], 1)
+        os.dup2(saved[1], 2)
+        for fd in (*saved, devnull):
+            os.close(fd)
+
+
+with quiet_stdout():
+    import gymnasium as gym
+    import numpy as np
+    import pybullet  # noqa: F401  (its banner goes to fd 1 on import)
+
+    import jenga_gym  # noqa: F401  (registers JengaTower-v0)
+    from agents.scripted import ScriptedExpert
+    from jenga_gym.sim.config import PhysicsConfig
+
+    try:
+        import panda_gym  # noqa: F401  (registers the Panda envs)
+    except ImportError:
+        panda_gym = None
+
+ACTION_MODES = ("cartesian", "joint")
+PRESETS = ("fast", "full")
+PRESET_TRADES = {
+    "fast": "only the top dynamic_layers layers of the settled tower are in the solver while a block is "
+            "handled (the rest frozen: static, asleep); after every release the whole tower is dynamic "
+            "until every block rests, so placement/collapse are judged with every block dynamic",
+    "full": "every block dynamic all the time: slowest, most faithful (a hard knock on the top also "
+            "moves the lower layers at once)",
+}
+
+
+def version(dist: str) -> str:
+    try:
+        return importlib.metadata.version(dist)
+    except importlib.metadata.PackageNotFoundError:
+        return "not installed"
+
+
+def load_avg() -> str:
+    return " ".join(f"{v:.2f}" for v in os.getloadavg()) if hasattr(os, "getloadavg") else "n/a"
+
+
+def machine_info() -> str:
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except AttributeError:
+        cores = os.cpu_count()
+    return (
+        f"python {platform.python_version()} | numpy {np.__version__} | pybullet {version('pybullet')} | "
+        f"gymnasium {gym.__version__} | panda-gym {version('panda-gym')} | {cores} usable cores of "
+        f"{os.cpu_count()} | {platform.machine()} {platform.system()} {platform.release()} | "
+        f"load avg {load_avg()}"
+    )
+
+
+class Config:
+    """One environment and its driver; ``measure`` runs ``steps`` env steps and returns timings."""
+
+    def __init__(self, label: str, make, policy: str, seed: int, action_mode: str | None = None):
+        self.label = label
+        with quiet_stdout():
+            self.env = make()
+        self.policy = policy
+        self.seed = seed
+        self.env.action_space.seed(seed)
+        self.expert = ScriptedExpert(action_mode) if policy == "expert" else None
+        self.rates: list[float] = []
+        self.reset_share: list[float] = []
+        self.policy_share: list[float] = []
+        self.episodes: list[int] = []
+        self.successes: list[int] = []
+
+    def act(self, obs):
+        if self.expert is not None:
+            return self.expert.predict(obs)[0]
+        return self.env.action_space.sample()
+
+    def measure(self, steps: int, round_index: int) -> float:
+        env, act = self.env, self.act
+        obs, _ = env.reset(seed=self.seed + round_index)
+        t_reset = t_policy = 0.0
+        episodes = successes = 0
+        clock = time.perf_counter
+        t0 = clock()
+        for _ in range(steps):
+            tp = clock()
+            action = act(obs)
+            t_policy += clock() - tp
+            obs, _, terminated, truncated, info = env.step(action)
+            if terminated or truncated:
+                episodes += 1
+                successes += bool(info.get("is_success", False))
+                tr = clock()
+                obs, _ = env.reset()
+                t_reset += clock() - tr
+        wall = clock() - t0
+        rate = steps / wall
+        self.rates.append(rate)
+        self.reset_share.append(t_reset / wall)
+        self.policy_share.append(t_policy / wall)
+        self.episodes.append(episodes)
+        self.successes.append(successes)
+        return rate
+
+    def time_resets(self, n: int, options: dict | None = None) -> list[float]:
+        times = []
+        for i in range(n):
+            t0 = time.perf_counter()
+            self.env.reset(seed=self.seed + 1000 + i, options=options)
+            times.append(time.perf_counter() - t0)
+        return times
+
+
+def rotated(items: list, k: int) -> list:
+    k %= len(items)
+    return items[k:] + items[:k]
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--steps", type=int, default=1000, help="env steps per measurement (default 1000)")
+    ap.add_argument("--repeat", type=int, default=3, help="rounds; rates are medians over them (default 3, as DESIGN.md section 6)")
+    ap.add_argument("--seed", type=int, default=0, help="reset / action-space seed (default 0)")
+    ap.add_argument("--skip-panda", action="store_true", help="leave out the panda-gym baseline")
+    ap.add_argument("--tower-steps", type=int, default=600,
+                    help="step cap of one whole-tower episode (default 600; the expert needs ~380)")
+    ap.add_argument("--resets", type=int, default=15, help="resets timed alone per environment (default 15)")
+    args = ap.parse_args(argv)
+    if min(args.steps, args.repeat, args.tower_steps, args.resets) < 1:
+        ap.error("--steps, --repeat, --tower-steps and --resets must be >= 1")
+    t_start = time.perf_counter()
+    print(machine_info())
+    use_panda = panda_gym is not None and not args.skip_panda
+    if panda_gym is None and not args.skip_panda:
+        print("panda_gym not importable (pip install -e '.[bench]'): no baseline")
+
+    # -- 1 and 2: single-block task and the baseline ------------------------------------------
+    configs: list[Config] = []
+    for mode in ACTION_MODES:
+        for policy in ("random", "expert"):
+            configs.append(Config(
+                f"Jenga {mode} {policy}",
+                lambda mode=mode: gym.make("JengaTower-v0", start_layers="random", action_mode=mode),
+                policy, args.seed, mode,
+            ))
+    panda = None
+    if use_panda:
+        panda = Config("PandaPickAndPlace-v3 ee random",
+                       lambda: gym.make("PandaPickAndPlace-v3", control_type="ee"), "random", args.seed)
+        configs.append(panda)
+
+    warm = min(100, args.steps)
+    for c in configs:  # warm-up: caches, first-call costs
+        c.measure(warm, 10_000)
+        for lst in (c.rates, c.reset_share, c.policy_share, c.episodes, c.successes):
+            lst.clear()
+    print(f"single-block task: {args.steps} steps per measurement, {args.repeat} rounds, seed {args.seed}, "
+          f"order rotated each round")
+    for r in range(args.repeat):
+        for c in rotated(configs, r):
+            c.measure(args.steps, r)
+
+    # Reset alone.
+    reset_rows = []
+    for mode, c in zip(ACTION_MODES, configs[::2]):
+        rand = c.time_resets(args.resets)
+        lo = c.time_resets(max(3, args.resets // 3), {"start_layers": 0})
+        hi = c.time_resets(max(3, args.resets // 3), {"start_layers": 17})
+        reset_rows.append((f"Jenga {mode}", rand, lo, hi))
+    if panda is not None:
+        reset_rows.append(("PandaPickAndPlace-v3", panda.time_resets(args.resets), None, None))
+
+    # -- 3: whole tower ---------------------------------------------------------------------
+    tower = {}
+    for preset in PRESETS:
+        with quiet_stdout():
+            tower[preset] = {"env": gym.make("JengaTower-v0", blocks_per_episode=3, start_layers=17, physics=preset),
+                             "ratio": [], "rate": [], "wall": [], "sim": [], "steps": [], "placed": [], "ok": []}
+    expert = ScriptedExpert("cartesian")
+    for r in range(args.repeat):
+        for preset in rotated(list(PRESETS), r):
+            d = tower[preset]
+            env = d["env"]
+            obs, info = env.reset(seed=args.seed + r)
+            sim0 = info["sim_time"]
+            n = 0
+            t0 = time.perf_counter()
+            while n < args.tower_steps:
+                obs, _, terminated, truncated, info = env.step(expert.predict(obs)[0])
+                n += 1
+                if terminated or truncated:
+                    break
+            wall = time.perf_counter() - t0
+            sim = info["sim_time"] - sim0
+            d["ratio"].append(sim / wall)
+            d["rate"].append(n / wall)
+            d["wall"].append(wall)
+            d["sim"].append(sim)
+            d["steps"].append(n)
+            d["placed"].append(info["blocks_placed"])
+            d["ok"].append(bool(info["is_success"]) and not info["collapsed"])
+
+    # -- report -----------------------------------------------------------------------------
+    med = statistics.median
+    print()
+    print("1/2. env steps/s (random actions / scripted expert; resets included as they happen)")
+    header = (f"{'configuration':<34} {'steps/s':>8} {'(best)':>8} {'x panda':>8} {'eps/run':>7} "
+              f"{'success':>7} {'reset %':>7} {'policy %':>8}")
+    print(header)
+    print("-" * len(header))
+    for c in configs:
+        if panda is not None and c is not panda:
+            ratio = f"{med([a / b for a, b in zip(c.rates, panda.rates)]):>7.2f}x"
+        elif c is panda:
+            ratio = f"{'1.00x':>8}"
+        else:
+            ratio = f"{'-':>8}"
+        eps = med(c.episodes)
+        succ = (f"{sum(c.successes) / sum(c.episodes):>7.0%}" if c.policy == "expert" and sum(c.episodes)
+                else f"{'-':>7}")
+        print(f"{c.label:<34} {med(c.rates):>8.0f} {max(c.rates):>8.0f} {ratio} {eps:>7.0f} {succ} "
+              f"{100 * med(c.reset_share):>6.1f}% {100 * med(c.policy_share):>7.1f}%")
+    print("steps/s: median over rounds (best beside it); x panda: median over rounds of rate / panda's rate in "
+          "the same round; eps/run: episodes ended per measurement; reset %, policy %: share of the wall time "
+          "in env.reset() and in choosing the action (action_space.sample() or expert.predict()).")
+    print()
+    print("reset alone (ms per reset: median, min..max)")
+    for label, rand, lo, hi in reset_rows:
+        what = "random start layers" if lo is not None else "reset              "
+        line = f"  {label:<22} {what} {1e3 * med(rand):6.1f} ({1e3 * min(rand):.1f}..{1e3 * max(rand):.1f})"
+        if lo is not None:
+            line += f" | 0 layers {1e3 * med(lo):6.1f} | 17 layers (51 blocks) {1e3 * med(hi):6.1f}"
+        print(line)
+    if panda is not None:
+        worst = min((med([a / b for a, b in zip(c.rates, panda.rates)]), c.label) for c in configs if c is not panda)
+        print(f"aim: every JengaTower rate >= 1.0x panda-gym: lowest {worst[0]:.2f}x ({worst[1]}) "
+              f"{'met' if worst[0] >= 1.0 else 'NOT met'}")
+
+    print()
+    print(f"3. whole tower: expert places blocks 52-54 on a 17-layer tower (blocks_per_episode=3, start_layers=17, "
+          f"cartesian), one episode (<= {args.tower_steps} steps) per round, {args.repeat} rounds")
+    header = (f"{'preset':<7} {'sim s / wall s':>14} {'(best)':>8} {'env steps/s':>11} {'steps':>6} "
+              f"{'sim s':>6} {'wall s':>7} {'placed':>6} {'ok':>5}")
+    print(header)
+    print("-" * len(header))
+    for preset in PRESETS:
+        d = tower[preset]
+        print(f"{preset:<7} {med(d['ratio']):>14.2f} {max(d['ratio']):>8.2f} {med(d['rate']):>11.0f} "
+              f"{med(d['steps']):>6.0f} {med(d['sim']):>6.2f} {med(d['wall']):>7.2f} {min(d['placed']):>4}/3 "
+              f"{sum(d['ok']):>2}/{len(d['ok'])}")
+    for preset in PRESETS:
+        cfg = PhysicsConfig.preset(preset)
+        print(f"  {preset}: dt 1/{1 / cfg.time_step:.0f} s, {cfg.solver_iterations} solver iterations, "
+              f"{cfg.substeps} substeps per env step, dynamic_layers {cfg.dynamic_layers}, sleeping {cfg.sleeping}: "
+              f"{PRESET_TRADES[preset]}")
+    print("  ok: all 3 placed, no collapse and the finished tower stood 2 s (is_success); sim s includes that stand test")
+
+    for c in configs:
+        c.env.close()
+    for d in tower.values():
+        d["env"].close()
+    print()
+    print(f"load avg at the end {load_avg()} | total time {time.perf_counter() - t_start:.1f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,176 @@
+"""Demonstrations: recording, the Minari dataset, the replay buffer and behaviour cloning."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import torch
+
+import jenga_gym  # noqa: F401
+from agents.demos import fill_replay_buffer, load_demos, main, pretrain_policy, record_demos, to_transitions
+from agents.scripted import ScriptedExpert
+
+torch.set_num_threads(1)
+MAX_LAYERS = 17  # of the single-block task
+
+
+class FailsFirstEpisode:
+    """Idles (so the first episode runs out of time, 200 steps), then is the expert."""
+
+    def __init__(self, idle_steps: int = 200):
+        self.idle, self.expert = idle_steps, ScriptedExpert()
+
+    def predict(self, obs, state=None, episode_start=None, deterministic=True):
+        if self.idle > 0:
+            self.idle -= 1
+            return np.zeros(5, dtype=np.float32), state
+        return self.expert.predict(obs, state, episode_start, deterministic)
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory):
+    path = tmp_path_factory.mktemp("demos") / "demos"
+    rec = record_demos(3, seed=10, path_or_id=path, progress=False, policy=FailsFirstEpisode())
+    return rec, load_demos(path)
+
+
+@pytest.fixture(scope="module")
+def with_failure(tmp_path_factory):
+    """Two episodes with the failure kept, as a Minari dataset id in a scratch store."""
+    root = tmp_path_factory.mktemp("store")
+    rec = record_demos(2, only_success=False, path_or_id="jenga/mixed-v0", root=root, progress=False,
+                       policy=FailsFirstEpisode())
+    return rec, load_demos("jenga/mixed-v0", root=root)
+
+
+@pytest.fixture(scope="module")
+def env():
+    env = gym.make("JengaTower-v0")
+    yield env
+    env.close()
+
+
+def test_only_successful_episodes_kept_with_further_seeds(recorded):
+    rec, episodes = recorded
+    assert (rec.episodes, rec.attempts, rec.successes, rec.seeds) == (3, 4, 3, [11, 12, 13])
+    assert rec.success_rate == pytest.approx(0.75)
+    assert len(episodes) == 3 and rec.transitions == sum(len(ep) for ep in episodes)
+    # The evaluation's seeding: attempt i on layer i mod 18 (the failed attempt 0 was layer 0).
+    assert [int(ep.infos["start_layers"][0]) for ep in episodes] == [i % (MAX_LAYERS + 1) for i in (1, 2, 3)]
+
+
+def test_episode_arrays(recorded, env):
+    _, episodes = recorded
+    base = env.unwrapped
+    for ep in episodes:
+        T = len(ep)
+        assert 50 < T < 200
+        assert ep.observations["observation"].shape == (T + 1, 73)
+        assert ep.observations["achieved_goal"].shape == ep.observations["desired_goal"].shape == (T + 1, 6)
+        assert ep.actions.shape == (T, 5) and ep.actions.dtype == np.float32
+        assert all(env.action_space.contains(a) for a in ep.actions)
+        assert ep.rewards.shape == ep.terminations.shape == ep.truncations.shape == (T,)
+        assert all(len(v) == T + 1 for v in ep.infos.values())
+        # Terminated exactly at the last step, with success; never truncated.
+        assert ep.terminations[-1] and not ep.terminations[:-1].any() and not ep.truncations.any()
+        assert ep.infos["is_success"][-1] and not ep.infos["is_success"][:-1].any()
+        assert ep.rewards[-1] == 0.0 and (ep.rewards[:-1] == -1.0).all()
+        # Each reward is compute_reward of the next observation and its info (what HER relabels with).
+        info = {k: np.asarray(v)[1:] for k, v in ep.infos.items()}
+        again = base.compute_reward(ep.observations["achieved_goal"][1:], ep.observations["desired_goal"][1:], info)
+        np.testing.assert_array_equal(again, ep.rewards)
+
+
+def test_failures_kept_when_asked(with_failure):
+    rec, (failed, ok) = with_failure
+    assert (rec.episodes, rec.attempts, rec.successes) == (2, 2, 1)
+    assert len(failed) == 200 and failed.truncations[-1] and not failed.terminations.any()
+    assert not failed.infos["is_success"].any() and ok.infos["is_success"][-1]
+
+
+def test_transitions(recorded):
+    _, episodes = recorded
+    tr = to_transitions(episodes)
+    n = sum(len(ep) for ep in episodes)
+    assert tr["action"].shape == (n, 5) and tr["observation"]["observation"].shape == (n, 73)
+    np.testing.assert_array_equal(tr["next_observation"]["achieved_goal"][0], episodes[0].observations["achieved_goal"][1])
+    assert tr["info"]["block_settled"].shape == tr["info"]["reach_distance"].shape == (n,)
+    assert tr["terminated"].sum() == 3 and tr["info"]["is_success"].sum() == 3
+    assert np.bincount(tr["episode"]).tolist() == [len(ep) for ep in episodes]
+
+
+def test_fill_her_buffer(recorded, with_failure, env):
+    from stable_baselines3 import SAC
+    from stable_baselines3.her.her_replay_buffer import HerReplayBuffer
+
+    model = SAC("MultiInputPolicy", env, replay_buffer_class=HerReplayBuffer, buffer_size=5000, learning_starts=0,
+                batch_size=64, device="cpu", seed=0)
+    buf = model.replay_buffer
+    episodes = recorded[1] + with_failure[1]
+    lengths = [len(ep) for ep in episodes]
+    assert fill_replay_buffer(model, episodes) == sum(lengths) == buf.size()
+    ends = np.cumsum(lengths) - 1
+    np.testing.assert_array_equal(np.flatnonzero(buf.dones[: buf.size(), 0]), ends)
+    # Only the failed (time-limited) episode counts as a timeout; every step knows its episode.
+    np.testing.assert_array_equal(np.flatnonzero(buf.timeouts[: buf.size(), 0]), [ends[3]])
+    np.testing.assert_array_equal(buf.ep_length[: buf.size(), 0], np.repeat(lengths, lengths))
+    np.testing.assert_array_equal(buf.ep_start[: buf.size(), 0], np.repeat(np.cumsum([0] + lengths[:-1]), lengths))
+    # The last step of a successful episode achieved its own goal, settled flag included.
+    assert buf.next_observations["achieved_goal"][ends[0], 0, 5] == 1.0
+    batch = buf.sample(64)  # relabels with compute_reward on the goals alone
+    assert batch.rewards.shape == (64, 1) and set(np.unique(batch.rewards.numpy())) <= {-1.0, 0.0}
+    model.learn(10)  # the model's own episodes follow the demonstrations
+    assert buf.size() == sum(lengths) + 10
+
+
+def test_fill_plain_dict_buffer(recorded, env):
+    from stable_baselines3 import SAC
+    from stable_baselines3.common.buffers import DictReplayBuffer
+
+    model = SAC("MultiInputPolicy", env, buffer_size=2000, device="cpu", seed=0)
+    assert type(model.replay_buffer) is DictReplayBuffer
+    n = fill_replay_buffer(model, recorded[1])
+    assert n == recorded[0].transitions == model.replay_buffer.size()
+    assert model.replay_buffer.dones[:n, 0].sum() == 3
+    tr = to_transitions(recorded[1])
+    np.testing.assert_array_equal(model.replay_buffer.actions[:n, 0], tr["action"])
+    np.testing.assert_array_equal(model.replay_buffer.next_observations["observation"][:n, 0],
+                                  tr["next_observation"]["observation"])
+
+
+@pytest.mark.parametrize("algo", ["SAC", "TD3"])
+def test_pretrain_moves_the_actor_to_the_demonstrations(recorded, env, algo):
+    import stable_baselines3
+
+    model = getattr(stable_baselines3, algo)("MultiInputPolicy", env, device="cpu", seed=0)
+    tr = to_transitions(recorded[1])
+
+    def error() -> float:
+        actions, _ = model.predict(tr["observation"], deterministic=True)
+        return float(np.mean((actions - tr["action"]) ** 2))
+
+    before = error()
+    losses = pretrain_policy(model, recorded[1], epochs=5, batch_size=64, learning_rate=3e-3)
+    assert len(losses) == 5 and losses[-1] < losses[0]
+    assert error() < 0.8 * before
+    if algo == "TD3":
+        for p, q in zip(model.actor.parameters(), model.actor_target.parameters()):
+            assert torch.equal(p, q)
+
+
+def test_cli(tmp_path, capsys):
+    out = tmp_path / "cli"
+    args = ["--episodes", "1", "--output", str(out), "--env-kwargs", "start_layers:0", "--action-mode", "joint",
+            "--no-progress"]
+    rec = main(args)
+    printed = capsys.readouterr().out
+    assert f"wrote 1 successful episodes ({rec.transitions} transitions) to {out}" in printed
+    assert "recording: 1/1 episodes successful (100.0%)" in printed
+    (ep,) = load_demos(out)
+    assert ep.actions.shape == (rec.transitions, 6) and ep.infos["start_layers"][0] == 0
+    with pytest.raises(SystemExit) as exc:  # no silent overwrite
+        main(args)
+    assert exc.value.code == 2 and "already exists" in capsys.readouterr().err
+    with pytest.raises(ValueError, match="contradicts"):
+        record_demos(1, {"action_mode": "joint"}, action_mode="cartesian", path_or_id=tmp_path / "x", progress=False)
