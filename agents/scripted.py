@@ -126,7 +126,8 @@ class ScriptedExpert:
 
         if not held:
             off = slot - block
-            if math.hypot(off[0], off[1]) < 0.008 and abs(off[2]) < 0.006:
+            turned = abs(math.remainder(block_yaw - slot_yaw, math.pi))
+            if math.hypot(off[0], off[1]) < 0.008 and abs(off[2]) < 0.006 and turned < math.radians(5):
                 # Released in its slot: back off upwards, vacuum off.
                 return np.array([tool[0], tool[1], carry_z + 0.02]), tool_yaw, False, fast
             top = block + np.array([0.0, 0.0, _H / 2])

@@ -122,6 +122,11 @@ class _Callbacks:
                     self.best = float(np.max(np.mean(data["successes"], axis=1))) if len(self.timesteps) else -1.0
                 self._last = self.timesteps[-1] if self.timesteps else 0
 
+            def _on_training_start(self) -> None:
+                if eval_freq > 0 and not self.timesteps:  # the starting point of the curve
+                    self.num_timesteps = self.model.num_timesteps
+                    self.evaluate()
+
             def _on_step(self) -> bool:
                 if eval_freq > 0 and self.num_timesteps - self._last >= eval_freq:
                     self._last = self.num_timesteps
@@ -262,8 +267,9 @@ def _use_demos(model, path: str, pretrain_epochs: int, algo: str) -> None:
         added = fill_replay_buffer(model, demos)
         print(f"replay buffer seeded with {added} demonstration transitions from {path}", flush=True)
     if pretrain_epochs > 0:
-        loss = pretrain_policy(model, demos, epochs=pretrain_epochs)
-        print(f"policy pretrained on {path} for {pretrain_epochs} epochs (final loss {loss:.4f})", flush=True)
+        losses = pretrain_policy(model, demos, epochs=pretrain_epochs)
+        print(f"policy pretrained on {path} for {pretrain_epochs} epochs (loss {losses[0]:.4f} -> {losses[-1]:.4f})",
+              flush=True)
 
 
 def _learning_curve(run: Path) -> None:

@@ -131,7 +131,8 @@ class JengaTowerEnv(gym.Env):
 
     **Termination**: all the episode's blocks placed (and, when that completes the 54-block
     tower, the tower standing for 2 s with every block dynamic), or a collapse (a tower block
-    > 20 mm from its slot). **Truncation**: after ``max_episode_steps`` (default 200 per block).
+    > 20 mm from its slot). **Truncation**: after ``steps_per_block x blocks_per_episode`` steps
+    (``gym.make``'s own ``max_episode_steps`` adds a TimeLimit, which can only shorten that).
 
     **Arguments**
 
@@ -145,7 +146,7 @@ class JengaTowerEnv(gym.Env):
     feeder_jitter_xy      feeder position jitter half-width (m), default 0.01
     feeder_jitter_yaw     feeder yaw jitter half-width (rad), default 15 deg
     physics               ``"fast"`` (default), ``"full"``, ``"precise"`` or a PhysicsConfig
-    max_episode_steps     default 200 x blocks_per_episode
+    steps_per_block       time limit per block of the episode, default 200 (8.3 s)
     render_size           (width, height) of ``rgb_array`` frames, default (480, 480)
     ====================  ===========================================================
     """
@@ -162,7 +163,7 @@ class JengaTowerEnv(gym.Env):
         feeder_jitter_xy: float = 0.01,
         feeder_jitter_yaw: float = math.radians(15.0),
         physics: str | PhysicsConfig = "fast",
-        max_episode_steps: int | None = None,
+        steps_per_block: int = _STEPS_PER_BLOCK,
         render_size: tuple[int, int] = (480, 480),
         spec: ArmSpec | None = None,
         layout: TowerLayout | None = None,
@@ -185,8 +186,12 @@ class JengaTowerEnv(gym.Env):
                 f"start_layers must be 'random' or an int in [0, {max_layers}] for blocks_per_episode="
                 f"{blocks_per_episode}, got {start_layers!r}"
             )
-        if max_episode_steps is not None and not (isinstance(max_episode_steps, (int, np.integer)) and max_episode_steps >= 1):
-            raise ValueError(f"max_episode_steps must be None or an int >= 1, got {max_episode_steps!r}")
+        if isinstance(steps_per_block, bool) or not (isinstance(steps_per_block, (int, np.integer))
+                                                     and 1 <= steps_per_block <= 100_000):
+            raise ValueError(f"steps_per_block must be an int in [1, 100000], got {steps_per_block!r}")
+        if not (len(render_size) == 2 and all(isinstance(v, (int, np.integer)) and not isinstance(v, bool)
+                                              and 16 <= v <= 4096 for v in render_size)):
+            raise ValueError(f"render_size must be (width, height) with ints in [16, 4096], got {render_size!r}")
         if isinstance(physics, str):
             physics = PhysicsConfig.preset(physics)
         elif not isinstance(physics, PhysicsConfig):
@@ -198,7 +203,7 @@ class JengaTowerEnv(gym.Env):
         self.reward_type = reward_type
         self.render_mode = render_mode
         self.render_size = tuple(int(v) for v in render_size)
-        self.max_episode_steps = int(max_episode_steps or _STEPS_PER_BLOCK * self.blocks_per_episode)
+        self.max_episode_steps = int(steps_per_block) * self.blocks_per_episode
         self.spec_arm = spec or ArmSpec()
         self.criteria = CRITERIA
         self.scene = JengaScene(
@@ -232,7 +237,7 @@ class JengaTowerEnv(gym.Env):
         layers = options.get("start_layers", self.start_layers)
         if layers == "random":
             layers = int(rng.integers(0, self.max_start_layers + 1))
-        elif not (isinstance(layers, (int, np.integer)) and 0 <= layers <= self.max_start_layers):
+        elif isinstance(layers, bool) or not (isinstance(layers, (int, np.integer)) and 0 <= layers <= self.max_start_layers):
             raise ValueError(f"options['start_layers'] must be 'random' or an int in [0, {self.max_start_layers}], got {layers!r}")
         self.layers_at_start = int(layers)
         built = self.layers_at_start * self.layout.blocks_per_layer
@@ -243,6 +248,7 @@ class JengaTowerEnv(gym.Env):
         self._placed: list[dict[str, float]] = []
         self._steps = 0
         self._tower_stood: bool | None = None
+        self._next_block_pending = False
         self._start_block(rng)
         self._reset_done = True
         self._read_state()
@@ -258,6 +264,9 @@ class JengaTowerEnv(gym.Env):
         if not np.all(np.isfinite(action)):
             raise ValueError(f"action must be finite (no NaN or inf), got {action.tolist()}")
         action = np.clip(action, -1.0, 1.0)
+        if self._next_block_pending:
+            self._next_block_pending = False
+            self._start_block(self.np_random)
         q_goal = self._joint_goal(action[:-1] * self._scale)
         self.scene.step(q_goal, bool(action[-1] > 0.0))
         self._steps += 1
@@ -268,11 +277,12 @@ class JengaTowerEnv(gym.Env):
             terminated = True
         elif judged["placed"]:
             self._slot_block[self._slot] = self._block
+            self.scene.add_to_tower(self._block)
             self._placed.append(judged["errors"])
             if len(self._placed) < self.blocks_per_episode:
-                self._start_block(self.np_random)
-                self._read_state()
-                judged = self._judge()
+                # This step still reports the placed block (its reward is the placement's); the
+                # feeder presents the next one at the start of the next step.
+                self._next_block_pending = True
             else:
                 terminated = True
                 if self._episode_slots[-1] == self.layout.n_blocks - 1:

@@ -75,6 +75,7 @@ class JengaScene:
         self.blocks = Blocks(self.world, self.layout.block)
         self.suction = Suction(self.arm, self.blocks)
         self.settling = False
+        self.tower_blocks: set[int] = set()  # placed blocks: the only ones ever frozen
 
     # -- episode set-up -------------------------------------------------------------------
     def reset(self, rng: np.random.Generator, built_blocks: int, arm_q: np.ndarray) -> None:
@@ -85,6 +86,7 @@ class JengaScene:
         self.world.reset()
         self.blocks.clear()
         self.suction.reset()
+        self.tower_blocks = set(range(built_blocks))
         self.arm.load(arm_q)
         for slot in range(built_blocks):
             centre, yaw = self.layout.block_center(*self.layout.slot_of(slot))
@@ -118,7 +120,11 @@ class JengaScene:
             self.arm.command(setpoint)
             self.world.step()
             if self.suction.on and self.suction.held is None:
-                self.suction.try_attach()
+                touched = self.suction.touched_block()
+                if touched is not None:
+                    if touched in self.blocks.frozen:
+                        self._wake_tower()  # a frozen block cannot be held: the whole tower joins in
+                    self.suction.attach(touched)
         if self.settling and self.all_at_rest():
             self.settling = False
             self._freeze_settled()
@@ -139,6 +145,10 @@ class JengaScene:
         v, w = self.blocks.velocities()
         return bool(np.all(np.linalg.norm(v, axis=1) < REST_SPEED) and np.all(np.linalg.norm(w, axis=1) < _REST_ANGULAR_SPEED))
 
+    def add_to_tower(self, index: int) -> None:
+        """Count a placed block as part of the tower (which may then be frozen when settled)."""
+        self.tower_blocks.add(index)
+
     def _wake_tower(self) -> None:
         if self.blocks.frozen:
             self.blocks.unfreeze_all()
@@ -149,9 +159,11 @@ class JengaScene:
         layers = self.physics.dynamic_layers
         if layers is None or not self.blocks.bodies:
             return
+        if not self.tower_blocks:
+            return
         positions, _ = self.blocks.poses()
-        cx, cy = self.layout.center
-        in_tower = np.hypot(positions[:, 0] - cx, positions[:, 1] - cy) < self.layout.block.length
+        in_tower = np.zeros(len(positions), dtype=bool)
+        in_tower[sorted(self.tower_blocks)] = True
         if self.suction.held is not None:
             in_tower[self.suction.held] = False
         if not np.any(in_tower):

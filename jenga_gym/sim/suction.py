@@ -47,8 +47,8 @@ class Suction:
             return True
         return False
 
-    def try_attach(self) -> int | None:
-        """Seal onto a block whose top face the cup touches. :return: the block's index, or None."""
+    def touched_block(self) -> int | None:
+        """The block whose top face the cup touches, if the vacuum is on and holds nothing."""
         if not self.on or self.held is not None:
             return None
         c = self.arm.world.client
@@ -60,11 +60,20 @@ class Suction:
             index = body_to_index.get(contact[2])
             # normalOnB points from the block to the cup: upward for a cup on a top face.
             if index is not None and contact[7][2] >= self._min_normal_z:
-                self._attach(index)
                 return index
         return None
 
-    def _attach(self, index: int) -> None:
+    def try_attach(self) -> int | None:
+        """Seal onto a block whose top face the cup touches. :return: the block's index, or None."""
+        index = self.touched_block()
+        if index is not None:
+            self.attach(index)
+        return index
+
+    def attach(self, index: int) -> None:
+        """Seal onto block ``index`` where it is relative to the cup (it must be dynamic)."""
+        if index in self.blocks.frozen:
+            raise RuntimeError(f"block {index} is frozen (static): unfreeze it before attaching")
         c = self.arm.world.client
         body = self.blocks.bodies[index]
         tool_pos, tool_quat = self.arm.tool_pose()

@@ -1,0 +1,848 @@
+"""Tests of the Gymnasium environment ``JengaTower-v0`` (jenga_gym/envs/jenga_tower.py)."""
+
+from __future__ import annotations
+
+import math
+import os
+import subprocess
+import sys
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pybullet as p
+import pytest
+
+import jenga_gym
+from agents.scripted import ScriptedExpert
+from jenga_gym.envs.jenga_tower import JengaTowerEnv, obs_field
+from jenga_gym.kinematics import ArmSpec
+from jenga_gym.success import CRITERIA
+from jenga_gym.tower import TowerLayout
+
+ENV_ID = "JengaTower-v0"
+MODES = ("cartesian", "joint")
+GOAL = 6  # (x, y, z, cos 2 yaw, sin 2 yaw, settled)
+LAYOUT = TowerLayout()
+SPEC = ArmSpec()
+INFO_KEYS = {
+    "is_success", "blocks_placed", "blocks_to_place", "slot", "placement_errors", "block_xy_error",
+    "block_z_error", "block_yaw_error", "block_settled", "block_held", "reach_distance", "disturbance",
+    "tower_drift", "collapsed", "tower_stood", "start_layers", "sim_time",
+}
+
+
+# --------------------------------------------------------------------------- helpers
+
+
+def make(**kwargs) -> JengaTowerEnv:
+    return gym.make(ENV_ID, **kwargs)
+
+
+def zero_action(env) -> np.ndarray:
+    a = np.zeros(env.action_space.shape, dtype=np.float32)
+    a[-1] = -1.0  # vacuum off
+    return a
+
+
+def run_subprocess(code: str, env_update: dict | None = None, unset: tuple[str, ...] = ()) -> subprocess.CompletedProcess:
+    env = dict(os.environ)
+    env.update(env_update or {})
+    for key in unset:
+        env.pop(key, None)
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, env=env,
+                          cwd=os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def expert_episode(env, seed: int, start_layers: int | None = None, max_steps: int = 400):
+    """Run the scripted expert; :return: list of (obs, reward, terminated, truncated, info) and the reset pair."""
+    expert = ScriptedExpert(env.unwrapped.action_mode)
+    options = None if start_layers is None else {"start_layers": start_layers}
+    obs, info = env.reset(seed=seed, options=options)
+    first = (obs, info)
+    trace = []
+    for _ in range(max_steps):
+        action, _ = expert.predict(obs)
+        obs, reward, terminated, truncated, info = env.step(action)
+        trace.append((obs, reward, terminated, truncated, info))
+        if terminated or truncated:
+            break
+    return first, trace
+
+
+def assert_obs_equal(a: dict, b: dict) -> None:
+    assert a.keys() == b.keys()
+    for key in a:
+        np.testing.assert_array_equal(a[key], b[key], err_msg=key)
+
+
+def assert_info_equal(a: dict, b: dict) -> None:
+    assert a.keys() == b.keys()
+    for key in a:
+        assert a[key] == b[key], key
+
+
+# --------------------------------------------------------------------------- registration
+
+
+def test_import_registers_the_env():
+    assert ENV_ID in gym.registry
+    assert gym.registry[ENV_ID].entry_point == "jenga_gym.envs.jenga_tower:JengaTowerEnv"
+    jenga_gym.register_envs()  # idempotent
+    assert ENV_ID in gym.registry
+
+
+def test_make_with_module_prefix_in_a_fresh_process():
+    code = (
+        "import sys, gymnasium\n"
+        "assert 'jenga_gym' not in sys.modules\n"
+        "env = gymnasium.make('jenga_gym:JengaTower-v0')\n"
+        "obs, info = env.reset(seed=0)\n"
+        "print(obs['observation'].shape, obs['achieved_goal'].shape, env.action_space.shape)\n"
+        "env.close()\n"
+    )
+    result = run_subprocess(code)
+    assert result.returncode == 0, result.stderr
+    assert "(73,) (6,) (5,)" in result.stdout  # observation, achieved_goal, action
+
+
+def test_import_does_not_import_pybullet():
+    code = (
+        "import sys\n"
+        "import jenga_gym, gymnasium\n"
+        "assert 'JengaTower-v0' in gymnasium.registry\n"
+        "print('pybullet' in sys.modules, 'jenga_gym.sim.world' in sys.modules)\n"
+    )
+    result = run_subprocess(code)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip().splitlines()[-1] == "False False"
+
+
+# --------------------------------------------------------------------------- spaces
+
+
+@pytest.mark.parametrize("mode, n_actions", [("cartesian", 5), ("joint", 6)])
+def test_spaces(mode, n_actions):
+    env = make(action_mode=mode)
+    try:
+        obs_space = env.observation_space
+        assert isinstance(obs_space, gym.spaces.Dict)
+        assert set(obs_space.spaces) == {"observation", "achieved_goal", "desired_goal"}
+        for key, shape in (("observation", (73,)), ("achieved_goal", (GOAL,)), ("desired_goal", (GOAL,))):
+            assert obs_space[key].shape == shape
+            assert obs_space[key].dtype == np.float32
+        act = env.action_space
+        assert isinstance(act, gym.spaces.Box)
+        assert act.shape == (n_actions,)
+        assert act.dtype == np.float32
+        np.testing.assert_array_equal(act.low, -1.0)
+        np.testing.assert_array_equal(act.high, 1.0)
+        obs, _ = env.reset(seed=3)
+        assert obs_space.contains(obs)
+        assert all(obs[k].dtype == np.float32 for k in obs)
+        env.action_space.seed(3)
+        for _ in range(10):
+            obs, *_ = env.step(env.action_space.sample())
+            assert obs_space.contains(obs)
+            assert np.all(np.isfinite(obs["observation"]))
+    finally:
+        env.close()
+
+
+def test_observation_fields_are_consistent():
+    env = make(start_layers=5)
+    try:
+        obs, info = env.reset(seed=0)
+        o = obs["observation"]
+        np.testing.assert_allclose(obs_field(o, "block_position"), obs["achieved_goal"][:3])
+        np.testing.assert_allclose(obs_field(o, "slot_position"), obs["desired_goal"][:3])
+        np.testing.assert_allclose(obs_field(o, "slot_minus_block"), obs["desired_goal"][:3] - obs["achieved_goal"][:3],
+                                   atol=1e-6)
+        np.testing.assert_allclose(obs_field(o, "block_minus_tool"), obs_field(o, "block_position") - obs_field(o, "tool_position"),
+                                   atol=1e-6)
+        # The slot of the first block after 5 layers: layer 5, index 0; its centre 7.5 mm under the top face.
+        centre, yaw = LAYOUT.block_center(5, 0)
+        np.testing.assert_allclose(obs["desired_goal"][:3], centre, atol=1e-6)
+        np.testing.assert_allclose(obs["desired_goal"][2], 0.015 * 5 + 0.0075, atol=1e-6)
+        np.testing.assert_allclose(obs["desired_goal"][3:5], [math.cos(2 * yaw), math.sin(2 * yaw)], atol=1e-6)
+        # The goal asks for a settled block; the block just presented has not rested long enough yet.
+        assert obs["desired_goal"][5] == 1.0
+        assert obs["achieved_goal"][5] == float(info["block_settled"]) == 0.0
+        # The block lies flat on the feeder, vacuum off, nothing held.
+        assert obs_field(o, "block_up_z")[0] == pytest.approx(1.0, abs=1e-3)
+        assert obs_field(o, "block_position")[2] == pytest.approx(0.0075, abs=5e-4)
+        np.testing.assert_array_equal(obs_field(o, "suction_on_held"), [0.0, 0.0])
+        # tower_top: the target layer is empty, the layer below is full and within a millimetre.
+        top = obs_field(o, "tower_top").reshape(6, 4)
+        np.testing.assert_array_equal(top[:3, 0], 1.0)
+        np.testing.assert_array_equal(top[3:, 0], 0.0)
+        assert np.abs(top[:3, 1:]).max() < 1e-3
+        assert np.linalg.norm(obs_field(o, "joint_velocities")) < 0.05
+    finally:
+        env.close()
+
+
+# --------------------------------------------------------------------------- checkers
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_gymnasium_check_env(mode):
+    from gymnasium.utils.env_checker import check_env
+
+    env = make(action_mode=mode)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # any other complaint of the checker fails the test
+            warnings.filterwarnings("ignore", message=".*infinity.*")  # unbounded Box observations are by design
+            check_env(env.unwrapped, skip_render_check=True)
+    finally:
+        env.close()
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_sb3_check_env(mode):
+    from stable_baselines3.common.env_checker import check_env
+
+    env = JengaTowerEnv(action_mode=mode)
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            check_env(env, warn=True)
+        assert not [str(w.message) for w in caught if "stable_baselines3" in w.filename]
+    finally:
+        env.close()
+
+
+# --------------------------------------------------------------------------- seeding
+
+
+def rollout(mode: str, seed: int, actions: np.ndarray):
+    env = make(action_mode=mode, reward_type="dense")
+    try:
+        obs, info = env.reset(seed=seed)
+        out = [(obs, 0.0, False, False, info)]
+        for a in actions:
+            out.append(env.step(a))
+        return out
+    finally:
+        env.close()
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_same_seed_same_trajectory(mode):
+    rng = np.random.default_rng(11)
+    n = 6 if mode == "joint" else 5
+    actions = rng.uniform(-1, 1, size=(30, n)).astype(np.float32)
+    actions[10:20, -1] = 1.0  # vacuum on for a while
+    a = rollout(mode, 123, actions)
+    b = rollout(mode, 123, actions)  # a second environment (another PyBullet client)
+    for (oa, ra, ta, tra, ia), (ob, rb, tb, trb, ib) in zip(a, b):
+        assert_obs_equal(oa, ob)
+        assert ra == rb and ta == tb and tra == trb
+        assert_info_equal(ia, ib)
+    # The trajectory really moved the arm.
+    q0 = obs_field(a[0][0]["observation"], "joint_angles")
+    q1 = obs_field(a[-1][0]["observation"], "joint_angles")
+    assert np.abs(q1 - q0).max() > 0.05
+
+
+def test_reset_with_same_seed_in_one_env_repeats():
+    env = make()
+    try:
+        obs_a, info_a = env.reset(seed=5)
+        for _ in range(5):
+            env.step(env.action_space.sample())
+        obs_b, info_b = env.reset(seed=5)
+        assert_obs_equal(obs_a, obs_b)
+        assert_info_equal(info_a, info_b)
+    finally:
+        env.close()
+
+
+def test_different_seeds_move_the_feeder_block():
+    env = make(start_layers=0)
+    try:
+        goals = [env.reset(seed=s)[0]["achieved_goal"] for s in range(6)]
+    finally:
+        env.close()
+    goals = np.array(goals)
+    feeder = np.array([-0.25, 0.25])
+    for g in goals:  # within the default jitter of 10 mm around the feeder, lying flat
+        assert np.abs(g[:2] - feeder).max() <= 0.01 + 1e-4
+        assert g[2] == pytest.approx(0.0075, abs=5e-4)
+    for i in range(len(goals)):
+        for j in range(i + 1, len(goals)):
+            assert np.abs(goals[i] - goals[j]).max() > 1e-4, (i, j)
+
+
+def test_zero_jitter_feeder_is_fixed():
+    env = make(start_layers=0, feeder_jitter_xy=0.0, feeder_jitter_yaw=0.0)
+    try:
+        goals = np.array([env.reset(seed=s)[0]["achieved_goal"] for s in range(3)])
+    finally:
+        env.close()
+    np.testing.assert_allclose(goals[:, :2], [[-0.25, 0.25]] * 3, atol=2e-4)
+    yaw = math.atan2(0.25, -0.25)
+    np.testing.assert_allclose(goals[:, 3:5], [[math.cos(2 * yaw), math.sin(2 * yaw)]] * 3, atol=1e-3)
+
+
+def test_random_start_layers_spread():
+    env = make(start_layers="random")
+    try:
+        layers = []
+        for s in range(24):
+            obs, info = env.reset(seed=s)
+            layers.append(info["start_layers"])
+            assert info["slot"] == 3 * info["start_layers"]
+            assert obs["desired_goal"][2] == pytest.approx(0.015 * info["start_layers"] + 0.0075, abs=1e-6)
+    finally:
+        env.close()
+    assert all(0 <= k <= 17 for k in layers)
+    assert len(set(layers)) >= 8, layers
+    assert min(layers) <= 4 and max(layers) >= 13, layers
+
+
+def test_random_start_layers_leave_room_for_the_episode():
+    env = make(start_layers="random", blocks_per_episode=30)  # at most (54 - 30) // 3 = 8 layers
+    try:
+        layers = {env.reset(seed=s)[1]["start_layers"] for s in range(12)}
+    finally:
+        env.close()
+    assert max(layers) <= 8 and len(layers) >= 3
+
+
+@pytest.mark.parametrize("layers", [0, 7, 17])
+def test_start_layers_int_honoured(layers):
+    env = make(start_layers=layers)
+    try:
+        obs, info = env.reset(seed=0)
+        assert info["start_layers"] == layers
+        assert info["slot"] == 3 * layers
+        assert len(env.unwrapped.scene.blocks) == 3 * layers + 1  # the tower and the feeder block
+        assert obs["desired_goal"][2] == pytest.approx(0.015 * layers + 0.0075, abs=1e-6)
+        assert info["tower_drift"] < 0.002
+    finally:
+        env.close()
+
+
+def test_start_layers_reset_option():
+    env = make(start_layers=2)
+    try:
+        assert env.reset(seed=0, options={"start_layers": 9})[1]["start_layers"] == 9
+        assert env.reset(seed=0)[1]["start_layers"] == 2  # the option is for one reset only
+        with pytest.raises(ValueError, match="start_layers"):
+            env.reset(seed=0, options={"start_layers": 18})
+        with pytest.raises(ValueError, match="start_layers"):
+            env.reset(seed=0, options={"start_layers": -1})
+    finally:
+        env.close()
+
+
+def test_bool_start_layers_option_rejected():
+    env = JengaTowerEnv()
+    try:
+        with pytest.raises(ValueError, match="start_layers"):
+            env.reset(seed=0, options={"start_layers": True})
+    finally:
+        env.close()
+
+
+def test_bool_steps_per_block_rejected():
+    with pytest.raises(ValueError, match="steps_per_block"):
+        JengaTowerEnv(steps_per_block=True).close()
+
+
+# --------------------------------------------------------------------------- bad arguments
+
+
+@pytest.mark.parametrize(
+    "kwargs, pattern",
+    [
+        ({"action_mode": "polar"}, r"action_mode must be one of \['cartesian', 'joint'\]"),
+        ({"reward_type": "shaped"}, r"reward_type must be 'sparse' or 'dense'"),
+        ({"render_mode": "rgb"}, r"render_mode must be None, 'rgb_array' or 'human'"),
+        ({"blocks_per_episode": 0}, r"blocks_per_episode must be an int in \[1, 54\]"),
+        ({"blocks_per_episode": 55}, r"blocks_per_episode must be an int in \[1, 54\]"),
+        ({"blocks_per_episode": 1.5}, r"blocks_per_episode must be an int in \[1, 54\]"),
+        ({"blocks_per_episode": True}, r"blocks_per_episode must be an int in \[1, 54\]"),
+        ({"start_layers": 18}, r"start_layers must be 'random' or an int in \[0, 17\]"),
+        ({"start_layers": -1}, r"start_layers must be 'random' or an int in \[0, 17\]"),
+        ({"start_layers": "x"}, r"start_layers must be 'random' or an int in \[0, 17\]"),
+        ({"start_layers": 2.0}, r"start_layers must be 'random' or an int"),
+        ({"start_layers": True}, r"start_layers must be 'random' or an int"),
+        ({"start_layers": 17, "blocks_per_episode": 4}, r"start_layers must be 'random' or an int in \[0, 16\]"),
+        ({"physics": "slow"}, r"physics preset must be one of \['fast', 'full', 'precise'\]"),
+        ({"physics": 3}, r"physics must be 'fast', 'full', 'precise' or a PhysicsConfig"),
+        ({"feeder_jitter_xy": 0.05}, r"jitter_xy must be in \[0, 0.03\]"),
+        ({"feeder_jitter_xy": -0.001}, r"jitter_xy must be in \[0, 0.03\]"),
+        ({"feeder_jitter_xy": float("nan")}, r"jitter_xy must be in \[0, 0.03\]"),
+        ({"feeder_jitter_yaw": 1.0}, r"jitter_yaw must be in \[0, 45\] deg"),
+        ({"feeder_jitter_yaw": -0.1}, r"jitter_yaw must be in \[0, 45\] deg"),
+        ({"steps_per_block": 0}, r"steps_per_block must be an int in \[1, 100000\]"),
+        ({"steps_per_block": -3}, r"steps_per_block must be an int in \[1, 100000\]"),
+        ({"steps_per_block": 2.5}, r"steps_per_block must be an int in \[1, 100000\]"),
+        ({"steps_per_block": "10"}, r"steps_per_block must be an int in \[1, 100000\]"),
+    ],
+)
+def test_bad_arguments_raise(kwargs, pattern):
+    # The class directly: gym.make keeps max_episode_steps for its own TimeLimit wrapper.
+    with pytest.raises(ValueError, match=pattern):
+        JengaTowerEnv(**kwargs)
+
+
+def test_bad_arguments_through_make():
+    with pytest.raises(ValueError, match="action_mode"):
+        make(action_mode="polar")
+    with pytest.raises(ValueError, match="blocks_per_episode"):
+        make(blocks_per_episode=55)
+
+
+def test_good_edge_arguments_accepted():
+    for kwargs in ({"start_layers": 16, "blocks_per_episode": 4}, {"blocks_per_episode": 54, "start_layers": 0},
+                   {"blocks_per_episode": np.int64(2)}, {"feeder_jitter_xy": 0.03, "feeder_jitter_yaw": math.radians(45)},
+                   {"physics": "precise"}, {"steps_per_block": 1}):
+        JengaTowerEnv(**kwargs).close()
+
+
+@pytest.mark.parametrize("size", [(-5, 10), (0, 0), (64,)])
+def test_bad_render_size_raises(size):
+    # Only the constructor is called here: calling render() with (-5, 10) kills the interpreter.
+    with pytest.raises(ValueError, match="render_size"):
+        JengaTowerEnv(render_mode="rgb_array", render_size=size).close()
+
+
+# --------------------------------------------------------------------------- actions
+
+
+def test_step_before_reset_raises():
+    env = JengaTowerEnv()
+    try:
+        with pytest.raises(RuntimeError, match="reset"):
+            env.step(zero_action(env))
+    finally:
+        env.close()
+    wrapped = make()
+    try:
+        with pytest.raises(Exception, match="reset"):
+            wrapped.step(zero_action(wrapped))
+    finally:
+        wrapped.close()
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_non_finite_action_raises(bad):
+    env = JengaTowerEnv()
+    try:
+        env.reset(seed=0)
+        action = zero_action(env)
+        action[1] = bad
+        with pytest.raises(ValueError, match="finite|NaN"):
+            env.step(action)
+        # Still usable afterwards.
+        env.step(zero_action(env))
+    finally:
+        env.close()
+
+
+@pytest.mark.parametrize("mode, shape", [("cartesian", (4,)), ("cartesian", (6,)), ("cartesian", (1, 5)), ("joint", (5,))])
+def test_wrong_action_shape_raises(mode, shape):
+    env = JengaTowerEnv(action_mode=mode)
+    try:
+        env.reset(seed=0)
+        with pytest.raises(ValueError, match="shape"):
+            env.step(np.zeros(shape, dtype=np.float32))
+    finally:
+        env.close()
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_out_of_range_action_is_clipped(mode):
+    def run(scale):
+        env = JengaTowerEnv(action_mode=mode)
+        try:
+            env.reset(seed=4)
+            out = []
+            for k in range(8):
+                a = np.ones(env.action_space.shape, dtype=np.float64) * scale
+                a[::2] *= -1
+                a[-1] = scale if k > 4 else -scale
+                out.append(env.step(a))
+            return out
+        finally:
+            env.close()
+
+    clipped, unit = run(5.0), run(1.0)
+    for (oa, ra, *_), (ob, rb, *_) in zip(clipped, unit):
+        assert_obs_equal(oa, ob)
+        assert ra == rb
+    assert not np.allclose(obs_field(unit[-1][0]["observation"], "joint_goal"),
+                           obs_field(run(0.3)[-1][0]["observation"], "joint_goal"))
+
+
+def test_list_action_accepted():
+    env = JengaTowerEnv()
+    try:
+        env.reset(seed=0)
+        obs, *_ = env.step([0.0, 0.0, 0.0, 0.0, -1.0])
+        assert env.observation_space.contains(obs)
+    finally:
+        env.close()
+
+
+# --------------------------------------------------------------------------- rewards (HER identity)
+
+
+@pytest.mark.parametrize("reward_type", ["sparse", "dense"])
+def test_compute_reward_equals_step_reward(reward_type):
+    env = make(reward_type=reward_type, start_layers=4)
+    base = env.unwrapped
+    try:
+        records = []  # (achieved, desired, info, reward)
+        env.reset(seed=1)
+        env.action_space.seed(1)
+        for _ in range(25):
+            obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+            records.append((obs["achieved_goal"], obs["desired_goal"], info, reward))
+        _, trace = expert_episode(env, seed=2)
+        records += [(o["achieved_goal"], o["desired_goal"], i, r) for o, r, _, _, i in trace]
+        assert trace[-1][4]["is_success"] and trace[-1][2]  # the expert succeeded: a counted block is included
+
+        for achieved, desired, info, reward in records:
+            assert isinstance(reward, float)
+            assert base.compute_reward(achieved, desired, info) == reward
+            assert achieved[5] == float(info["block_settled"]) and desired[5] == 1.0
+            if reward_type == "sparse":
+                assert reward in (0.0, -1.0)
+                assert (reward == 0.0) == info["is_success"]
+        if reward_type == "dense":
+            # Closer to the goal is better: the expert's last reward beats the first (block at the feeder).
+            assert trace[-1][1] > trace[0][1] + 0.2
+
+        # Vectorised, as HerReplayBuffer calls it: a batch of goals with a list (or an object array) of infos.
+        achieved = np.stack([r[0] for r in records])
+        desired = np.stack([r[1] for r in records])
+        infos = [r[2] for r in records]
+        expected = np.array([r[3] for r in records])
+        batched = base.compute_reward(achieved, desired, infos)
+        assert batched.shape == (len(records),)
+        np.testing.assert_array_equal(batched, expected)
+        np.testing.assert_array_equal(base.compute_reward(achieved, desired, np.array(infos, dtype=object)), expected)
+        # A 2-D batch (envs x samples) keeps its shape.
+        k = (len(records) // 2) * 2
+        grid = base.compute_reward(achieved[:k].reshape(2, k // 2, GOAL), desired[:k].reshape(2, k // 2, GOAL),
+                                   np.array(infos[:k], dtype=object).reshape(2, k // 2))
+        np.testing.assert_array_equal(grid, expected[:k].reshape(2, k // 2))
+    finally:
+        env.close()
+
+
+def test_relabelled_goals():
+    env = make(reward_type="sparse")
+    dense = JengaTowerEnv(reward_type="dense")
+    try:
+        obs, info = env.reset(seed=0)
+        assert not info["block_settled"] and obs["achieved_goal"][5] == 0.0
+        for _ in range(4):  # the feeder block rests, unheld, for more than release_steps
+            obs, reward, *_, info = env.step(zero_action(env))
+        assert info["block_settled"] and reward == -1.0
+        ag, dg = obs["achieved_goal"], obs["desired_goal"]
+        assert ag[5] == 1.0
+        rew = env.unwrapped.compute_reward
+        assert rew(ag, ag, info) == 0.0  # HER: desired = achieved counts
+        assert rew(ag, dg, info) == -1.0
+        # The sparse reward reads nothing from info.
+        assert rew(ag, ag, {}) == 0.0 and rew(ag, dg, None) == -1.0
+        # At its goal but not settled: no reward when the goal asks for a settled block ...
+        unsettled = ag.copy()
+        unsettled[5] = 0.0
+        assert rew(unsettled, ag, info) == -1.0
+        # ... but a relabelled goal of a held/moving block (settled 0) is reached.
+        assert rew(unsettled, unsettled, info) == 0.0
+        # Dense: at the goal only the reach term and the bonus remain; it needs info['reach_distance'].
+        assert dense.compute_reward(ag, ag, info) == pytest.approx(1.0 - 0.5 * info["reach_distance"])
+        with pytest.raises(KeyError, match="copy_info_dict"):
+            dense.compute_reward(ag, ag, {})
+        # Batched relabelling: desired = achieved for all.
+        batch = np.stack([ag, dg, ag + np.float32(0.01), unsettled])
+        np.testing.assert_array_equal(rew(batch, batch, [info] * 4), [0.0, 0.0, 0.0, 0.0])
+        np.testing.assert_array_equal(rew(batch, np.stack([dg] * 4), [info] * 4), [-1.0, 0.0, -1.0, -1.0])
+    finally:
+        env.close()
+        dense.close()
+
+
+def test_goal_tolerances_in_compute_reward():
+    env = JengaTowerEnv()
+    try:
+        info = {"block_settled": True, "reach_distance": 0.1}
+        goal = np.array([0.0, 0.3, 0.1, 1.0, 0.0, 1.0], dtype=np.float32)
+
+        def shifted(dx=0.0, dz=0.0, dyaw=0.0):
+            g = goal.copy()
+            g[0] += dx
+            g[2] += dz
+            g[3:5] = [math.cos(2 * dyaw), math.sin(2 * dyaw)]
+            return g
+
+        assert env.compute_reward(shifted(dx=0.0045), goal, info) == 0.0
+        assert env.compute_reward(shifted(dx=0.0055), goal, info) == -1.0
+        assert env.compute_reward(shifted(dz=-0.0028), goal, info) == 0.0
+        assert env.compute_reward(shifted(dz=0.0032), goal, info) == -1.0
+        assert env.compute_reward(shifted(dyaw=math.radians(4.5)), goal, info) == 0.0
+        assert env.compute_reward(shifted(dyaw=math.radians(5.5)), goal, info) == -1.0
+        assert env.compute_reward(shifted(dyaw=math.pi), goal, info) == 0.0  # half-turned block: same goal
+    finally:
+        env.close()
+
+
+# --------------------------------------------------------------------------- info, termination, truncation
+
+
+def test_info_keys_and_values():
+    env = make(start_layers=3)
+    try:
+        obs, info = env.reset(seed=0)
+        assert INFO_KEYS <= set(info)
+        assert info["is_success"] is False and info["blocks_placed"] == 0 and info["blocks_to_place"] == 1
+        assert info["placement_errors"] == [] and info["collapsed"] is False and info["tower_stood"] is None
+        assert info["disturbance"] == 0.0 and 0.0 <= info["tower_drift"] < 1e-3
+        assert info["block_held"] is False
+        # The reach distance is the tool's distance to the block's top.
+        o = obs["observation"]
+        top = obs_field(o, "block_position") + np.array([0, 0, 0.0075])
+        assert info["reach_distance"] == pytest.approx(float(np.linalg.norm(top - obs_field(o, "tool_position"))), abs=1e-5)
+        obs, reward, terminated, truncated, info = env.step(zero_action(env))
+        assert INFO_KEYS <= set(info)
+        assert info["sim_time"] == pytest.approx(1 / 24, rel=1e-6)
+        assert isinstance(info["is_success"], bool) and isinstance(info["collapsed"], bool)
+    finally:
+        env.close()
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_expert_episode_terminates_on_success(mode):
+    env = make(action_mode=mode, start_layers=6)
+    try:
+        _, trace = expert_episode(env, seed=7)
+        obs, reward, terminated, truncated, info = trace[-1]
+        assert terminated and not truncated
+        assert info["is_success"] and info["blocks_placed"] == 1 and reward == 0.0
+        assert not any(t[2] or t[3] for t in trace[:-1])
+        assert not any(t[4]["is_success"] for t in trace[:-1])
+        # At some point the block was held, and it ended unheld, at rest, in its slot.
+        assert any(t[4]["block_held"] for t in trace)
+        assert not info["block_held"] and info["block_settled"]
+        (errors,) = info["placement_errors"]
+        assert set(errors) == {"xy", "z", "yaw"}
+        assert errors["xy"] < CRITERIA.xy_tolerance and abs(errors["z"]) < CRITERIA.z_tolerance
+        assert errors["yaw"] < CRITERIA.yaw_tolerance
+        assert info["disturbance"] <= CRITERIA.disturbance_tolerance and not info["collapsed"]
+        assert np.linalg.norm(obs["achieved_goal"][:3] - obs["desired_goal"][:3]) < 0.006
+    finally:
+        env.close()
+
+
+def test_multi_block_episode_moves_to_the_next_slot():
+    env = make(blocks_per_episode=2, start_layers=2)
+    try:
+        (obs0, info0), trace = expert_episode(env, seed=0, max_steps=500)
+        slots = [t[4]["slot"] for t in trace]
+        assert info0["slot"] == 6 and slots[-1] == 7 and sorted(set(slots)) == [6, 7]
+        placed = [t[4]["blocks_placed"] for t in trace]
+        assert placed == sorted(placed) and placed[-1] == 2
+        first = next(k for k, t in enumerate(trace) if t[4]["blocks_placed"] == 1)
+        assert not trace[first][2]  # not the end of the episode yet
+        assert trace[-1][2] and trace[-1][4]["is_success"]
+        assert len(trace[-1][4]["placement_errors"]) == 2
+        # The placing step still shows the placed block, settled in its goal, with the reward 0 ...
+        obs, reward = trace[first][0], trace[first][1]
+        assert reward == 0.0 and obs["achieved_goal"][5] == 1.0
+        np.testing.assert_allclose(obs["achieved_goal"][:3], obs["desired_goal"][:3], atol=0.005)
+        # ... then the new block is back at the feeder and the goal is the next slot.
+        obs = trace[first + 1][0]
+        assert obs["achieved_goal"][0] < -0.2
+        np.testing.assert_allclose(obs["desired_goal"][:3], LAYOUT.block_center(2, 1)[0], atol=1e-6)
+    finally:
+        env.close()
+
+
+def test_truncation_at_max_episode_steps():
+    env = JengaTowerEnv(steps_per_block=5)
+    try:
+        for _ in range(2):  # and again after a reset
+            env.reset(seed=0)
+            flags = [env.step(zero_action(env))[2:4] for _ in range(5)]
+            assert flags == [(False, False)] * 4 + [(False, True)]
+    finally:
+        env.close()
+    wrapped = make(max_episode_steps=5)  # gymnasium's TimeLimit
+    try:
+        wrapped.reset(seed=0)
+        flags = [wrapped.step(zero_action(wrapped))[3] for _ in range(5)]
+        assert flags == [False] * 4 + [True]
+    finally:
+        wrapped.close()
+
+
+def test_default_limit_is_200_per_block():
+    for blocks in (1, 3, 54):
+        env = JengaTowerEnv(blocks_per_episode=blocks, start_layers=0)
+        assert env.max_episode_steps == 200 * blocks
+        env.close()
+    env = make()
+    try:
+        env.reset(seed=0)
+        truncated = [env.step(zero_action(env))[3] for _ in range(200)]
+        assert not any(truncated[:-1]) and truncated[-1]
+    finally:
+        env.close()
+
+
+def test_steps_per_block_above_default_through_make():
+    env = make(steps_per_block=210)  # the env's own limit, which gym.make passes through
+    try:
+        env.reset(seed=0)
+        truncated = [env.step(zero_action(env))[3] for _ in range(210)]
+        assert not any(truncated[:-1]) and truncated[-1]
+    finally:
+        env.close()
+
+
+# --------------------------------------------------------------------------- cartesian workspace clipping
+
+
+def joint_angles(obs) -> np.ndarray:
+    return obs_field(obs["observation"], "joint_angles")
+
+
+@pytest.mark.parametrize("direction", [(1, 0, 0), (0, 1, 0), (0, 0, 1), (1, 1, 1), (-1, -1, 1), (1, -1, 0)])
+def test_pushing_out_of_the_workspace_is_clipped(direction):
+    env = JengaTowerEnv(start_layers=0)
+    lo, hi = np.array(SPEC.q_min), np.array(SPEC.q_max)
+    try:
+        obs, _ = env.reset(seed=0)
+        tools = []
+        for k in range(60):
+            obs, *_ = env.step(np.array([*direction, 1.0 if k % 20 < 10 else -1.0, -1.0], dtype=np.float32))
+            q = joint_angles(obs)
+            assert np.all(q >= lo - math.radians(1.0)) and np.all(q <= hi + math.radians(1.0)), np.degrees(q)
+            goal = obs_field(obs["observation"], "joint_goal")
+            assert np.all(goal >= lo - 1e-6) and np.all(goal <= hi + 1e-6)
+            tools.append(obs_field(obs["observation"], "tool_position"))
+        tools = np.array(tools)
+        # Within reach of the arm (d2 + d3 + the wrist), above the table, and it came to a stop.
+        assert np.all(np.linalg.norm(tools - [0, 0, SPEC.d1], axis=1) < SPEC.d2 + SPEC.d3 + SPEC.d4 + SPEC.d5)
+        assert np.all(tools[:, 2] > -0.002)
+        assert np.linalg.norm(tools[-1] - tools[-5]) < 0.005
+        # The target stays within 40 mm of the tool (no wind-up).
+        target = obs_field(obs["observation"], "target_tool_position")
+        assert np.linalg.norm(target - tools[-1]) <= 0.04 + 2e-3
+        # The arm moved along the push.
+        moved = tools[-1] - tools[0]
+        assert float(np.dot(moved, np.array(direction, dtype=float))) > 0.0
+    finally:
+        env.close()
+
+
+def test_pushing_down_stops_at_the_table():
+    env = JengaTowerEnv(start_layers=0)
+    try:
+        obs, _ = env.reset(seed=0)
+        z0 = obs_field(obs["observation"], "tool_position")[2]
+        for _ in range(60):
+            obs, *_ = env.step(np.array([0, 0, -1, 0, -1], dtype=np.float32))
+            assert obs_field(obs["observation"], "tool_position")[2] > -0.002
+            assert obs_field(obs["observation"], "target_tool_position")[2] >= -1e-6
+        tool = obs_field(obs["observation"], "tool_position")
+        assert z0 > 0.25 and 0.0 - 0.002 <= tool[2] < 0.005
+    finally:
+        env.close()
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_random_full_scale_actions_never_raise(mode):
+    env = JengaTowerEnv(action_mode=mode, start_layers=0)
+    lo, hi = np.array(SPEC.q_min), np.array(SPEC.q_max)
+    rng = np.random.default_rng(0)
+    try:
+        env.reset(seed=0)
+        for k in range(120):
+            if k % 10 == 0:
+                signs = rng.choice([-1.0, 1.0], size=env.action_space.shape)
+            obs, reward, terminated, truncated, info = env.step(signs.astype(np.float32))
+            q = joint_angles(obs)
+            assert np.all(q >= lo - math.radians(1.5)) and np.all(q <= hi + math.radians(1.5))
+            assert np.all(np.isfinite(obs["observation"]))
+            if terminated or truncated:
+                env.reset(seed=k)
+    finally:
+        env.close()
+
+
+# --------------------------------------------------------------------------- rendering
+
+
+def test_rgb_array_render():
+    env = make(render_mode="rgb_array", render_size=(64, 48))
+    try:
+        env.reset(seed=0)
+        frame = env.render()
+        assert frame.shape == (48, 64, 3) and frame.dtype == np.uint8
+        assert frame.std() > 5.0 and len(np.unique(frame.reshape(-1, 3), axis=0)) > 10
+        for _ in range(15):
+            env.step(np.array([1, 0, -1, 0, -1], dtype=np.float32))
+        assert np.abs(env.render().astype(int) - frame.astype(int)).max() > 0  # the arm moved in the picture
+    finally:
+        env.close()
+
+
+def test_no_render_mode_returns_none():
+    env = make()
+    try:
+        env.reset(seed=0)
+        assert env.unwrapped.render() is None
+    finally:
+        env.close()
+
+
+def test_human_render_without_display_raises():
+    code = (
+        "import gymnasium, jenga_gym\n"
+        "try:\n"
+        "    gymnasium.make('JengaTower-v0', render_mode='human')\n"
+        "except RuntimeError as e:\n"
+        "    print('RuntimeError:', e)\n"
+        "else:\n"
+        "    print('no error')\n"
+    )
+    result = run_subprocess(code, unset=("DISPLAY", "WAYLAND_DISPLAY"))
+    assert result.returncode == 0, result.stderr
+    assert "RuntimeError:" in result.stdout and "DISPLAY" in result.stdout
+
+
+# --------------------------------------------------------------------------- closing
+
+
+def test_make_close_cycles_leave_no_connection():
+    probe = p.connect(p.DIRECT)
+    p.disconnect(probe)
+    ids = []
+    for _ in range(200):
+        env = make()
+        world = env.unwrapped.scene.world
+        cid = world.client
+        assert p.isConnected(cid)
+        ids.append(cid)
+        env.close()
+        assert world.client == -1 and not world.connected
+        assert not p.isConnected(cid)
+    env = make()
+    env.reset(seed=0)
+    env.close()
+    env.close()  # closing twice is harmless
+    after = p.connect(p.DIRECT)
+    try:
+        assert after <= probe  # the freed slots are reused: nothing leaked
+        assert max(ids) <= probe
+    finally:
+        p.disconnect(after)

@@ -1,0 +1,254 @@
+"""Tests of the scripted IK expert (agents/scripted.py) on ``JengaTower-v0``."""
+
+from __future__ import annotations
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import jenga_gym  # noqa: F401  (registers the environment)
+from agents.scripted import ScriptedExpert
+from jenga_gym.envs.jenga_tower import obs_field
+from jenga_gym.success import CRITERIA
+
+ENV_ID = "JengaTower-v0"
+
+
+def run_episode(env, expert, seed: int, start_layers: int | None = None, force_release_at: int | None = None):
+    """One episode with the expert; ``force_release_at``: switch the vacuum off at that step of holding.
+
+    :return: (steps, last info, terminated, truncated)
+    """
+    options = None if start_layers is None else {"start_layers": start_layers}
+    obs, info = env.reset(seed=seed, options=options)
+    held_steps = 0
+    steps = 0
+    while True:
+        action, state = expert.predict(obs)
+        assert state is None
+        assert env.action_space.contains(action)
+        if obs_field(obs["observation"], "suction_on_held")[1] > 0.5:
+            held_steps += 1
+            if held_steps == force_release_at:
+                action = action.copy()
+                action[-1] = -1.0
+        obs, reward, terminated, truncated, info = env.step(action)
+        steps += 1
+        if terminated or truncated:
+            return steps, info, terminated, truncated
+
+
+# --------------------------------------------------------------------------- predict
+
+
+def test_bad_action_mode_raises():
+    with pytest.raises(ValueError, match=r"action_mode must be one of \['cartesian', 'joint'\]"):
+        ScriptedExpert("polar")
+
+
+@pytest.mark.parametrize("mode", ["cartesian", "joint"])
+def test_predict_returns_actions_in_the_action_space(mode):
+    env = gym.make(ENV_ID, action_mode=mode, start_layers=3)
+    expert = ScriptedExpert(mode)
+    try:
+        obs, _ = env.reset(seed=0)
+        for _ in range(20):
+            action, state = expert.predict(obs)
+            assert state is None
+            assert isinstance(action, np.ndarray) and action.dtype == np.float32
+            assert action.shape == env.action_space.shape
+            assert env.action_space.contains(action)
+            obs, *_ = env.step(action)
+        # The state is passed through, as for a recurrent SB3 policy; deterministic flag accepted.
+        marker = object()
+        action2, state = expert.predict(obs, state=marker, episode_start=np.array([False]), deterministic=False)
+        assert state is marker
+        np.testing.assert_array_equal(action2, expert.predict(obs)[0])
+        # A raw observation vector works too.
+        np.testing.assert_array_equal(expert.predict(obs["observation"])[0], action2)
+    finally:
+        env.close()
+
+
+@pytest.mark.parametrize("mode", ["cartesian", "joint"])
+def test_first_action_heads_for_the_block_vacuum_off(mode):
+    env = gym.make(ENV_ID, action_mode=mode, start_layers=0)
+    expert = ScriptedExpert(mode)
+    try:
+        obs, _ = env.reset(seed=1)
+        before = np.linalg.norm(obs_field(obs["observation"], "block_minus_tool")[:2])
+        for _ in range(15):
+            action, _ = expert.predict(obs)
+            assert action[-1] == -1.0  # no vacuum while approaching
+            obs, *_ = env.step(action)
+        after = np.linalg.norm(obs_field(obs["observation"], "block_minus_tool")[:2])
+        assert after < before - 0.03
+    finally:
+        env.close()
+
+
+def test_batched_observations_give_batched_actions():
+    envs = [gym.make(ENV_ID, start_layers=k) for k in (0, 8, 16)]
+    expert = ScriptedExpert("cartesian")
+    try:
+        singles = []
+        for seed, env in enumerate(envs):
+            obs, _ = env.reset(seed=seed)
+            for _ in range(seed * 12):  # different phases of the task
+                obs, *_ = env.step(expert.predict(obs)[0])
+            singles.append(obs)
+        batch = {k: np.stack([o[k] for o in singles]) for k in singles[0]}
+        actions, state = expert.predict(batch)
+        assert actions.shape == (3, 5) and actions.dtype == np.float32 and state is None
+        for o, a in zip(singles, actions):
+            np.testing.assert_array_equal(a, expert.predict(o)[0])
+        assert not np.allclose(actions[0], actions[2])
+        assert expert.predict(batch["observation"])[0].shape == (3, 5)
+    finally:
+        for env in envs:
+            env.close()
+
+
+def test_for_env_matches_the_action_mode():
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    env = gym.make(ENV_ID, action_mode="joint")
+    assert ScriptedExpert.for_env(env).action_mode == "joint"
+    env.close()
+    venv = DummyVecEnv([lambda: gym.make(ENV_ID, action_mode="joint")])
+    assert ScriptedExpert.for_env(venv).action_mode == "joint"
+    venv.close()
+
+
+def test_expert_drives_an_sb3_vec_env():
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    venv = DummyVecEnv([lambda k=k: gym.make(ENV_ID, start_layers=k) for k in (1, 12)])
+    expert = ScriptedExpert.for_env(venv)
+    try:
+        venv.seed(3)
+        obs = venv.reset()
+        done_success = {}
+        for _ in range(250):
+            actions, _ = expert.predict(obs)
+            assert actions.shape == (2, 5)
+            obs, rewards, dones, infos = venv.step(actions)
+            for i, (done, info) in enumerate(zip(dones, infos)):
+                if done and i not in done_success:
+                    done_success[i] = info["is_success"]
+            if len(done_success) == 2:
+                break
+        assert done_success == {0: True, 1: True}
+    finally:
+        venv.close()
+
+
+# --------------------------------------------------------------------------- placing blocks
+
+
+@pytest.mark.parametrize(
+    "mode, layers",
+    [("cartesian", (0, 4, 7, 10, 14, 17)), ("joint", (1, 3, 8, 11, 15, 17))],
+)
+def test_expert_places_a_block_on_every_layer(mode, layers):
+    env = gym.make(ENV_ID, action_mode=mode)
+    expert = ScriptedExpert(mode)
+    try:
+        for k, start_layers in enumerate(layers):
+            steps, info, terminated, truncated = run_episode(env, expert, seed=100 + k, start_layers=start_layers)
+            where = f"{mode} start_layers={start_layers}"
+            assert info["start_layers"] == start_layers, where
+            assert terminated and not truncated, where
+            assert info["is_success"] and info["blocks_placed"] == 1, where
+            assert steps < 160, where  # ~80-115 steps measured; 200 is the limit
+            (errors,) = info["placement_errors"]
+            assert errors["xy"] < CRITERIA.xy_tolerance, where
+            assert abs(errors["z"]) < CRITERIA.z_tolerance, where
+            assert errors["yaw"] < CRITERIA.yaw_tolerance, where
+            # The expert is far better than the tolerances.
+            assert errors["xy"] < 0.002 and abs(errors["z"]) < 0.002 and errors["yaw"] < math.radians(1), (where, errors)
+            assert info["disturbance"] < 0.002 and not info["collapsed"], where
+    finally:
+        env.close()
+
+
+def test_expert_via_make_start_layers_and_max_jitter():
+    env = gym.make(ENV_ID, start_layers=13, feeder_jitter_xy=0.03, feeder_jitter_yaw=math.radians(45))
+    expert = ScriptedExpert.for_env(env)
+    try:
+        for seed in range(3):
+            steps, info, terminated, _ = run_episode(env, expert, seed=seed)
+            assert terminated and info["is_success"] and info["start_layers"] == 13, seed
+    finally:
+        env.close()
+
+
+def test_expert_builds_three_blocks_in_a_row():
+    env = gym.make(ENV_ID, blocks_per_episode=3, start_layers=5, action_mode="joint")
+    expert = ScriptedExpert("joint")
+    try:
+        steps, info, terminated, truncated = run_episode(env, expert, seed=0)
+        assert terminated and not truncated and info["is_success"]
+        assert info["blocks_placed"] == 3 and len(info["placement_errors"]) == 3
+        assert all(e["xy"] < CRITERIA.xy_tolerance and e["yaw"] < CRITERIA.yaw_tolerance for e in info["placement_errors"])
+    finally:
+        env.close()
+
+
+@pytest.mark.parametrize("mode, seed, layers, release_at", [("cartesian", 0, 2, 3), ("joint", 1, 9, 10), ("cartesian", 2, 16, 20)])
+def test_expert_recovers_from_a_dropped_block(mode, seed, layers, release_at):
+    env = gym.make(ENV_ID, action_mode=mode)
+    expert = ScriptedExpert(mode)
+    try:
+        steps, info, terminated, truncated = run_episode(env, expert, seed, layers, force_release_at=release_at)
+        assert terminated and info["is_success"], info
+    finally:
+        env.close()
+
+
+def test_expert_recovers_from_a_block_dropped_into_its_slot_turned():
+    env = gym.make(ENV_ID, action_mode="joint")
+    expert = ScriptedExpert("joint")
+    try:
+        steps, info, terminated, truncated = run_episode(env, expert, seed=0, start_layers=2, force_release_at=40)
+        assert info["block_xy_error"] < 0.005 or info["is_success"]  # it did land in (or near) its slot
+        assert terminated and info["is_success"], {k: info[k] for k in ("block_xy_error", "block_yaw_error")}
+    finally:
+        env.close()
+
+
+NEXT_TO_TOWER = """
+import gymnasium as gym
+import jenga_gym
+from agents.scripted import ScriptedExpert
+from jenga_gym.envs.jenga_tower import obs_field
+env = gym.make("JengaTower-v0", action_mode="cartesian")
+expert = ScriptedExpert("cartesian")
+obs, info = env.reset(seed=1, options={"start_layers": 9})
+held = 0
+for t in range(200):
+    action, _ = expert.predict(obs)
+    if obs_field(obs["observation"], "suction_on_held")[1] > 0.5:
+        held += 1
+        if held == 40:  # the vacuum fails mid-carry; the block lands on the table beside the tower
+            action = action.copy()
+            action[-1] = -1.0
+    obs, reward, terminated, truncated, info = env.step(action)
+    if terminated or truncated:
+        break
+frozen = env.unwrapped._block in env.unwrapped.scene.blocks.frozen
+print("RESULT", info["is_success"], frozen, t + 1, flush=True)
+"""
+
+
+def test_expert_recovers_from_a_block_dropped_next_to_the_tower():
+    import os
+    import subprocess
+    import sys
+
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    result = subprocess.run([sys.executable, "-c", NEXT_TO_TOWER], capture_output=True, text=True, timeout=120, cwd=root)
+    assert result.returncode == 0, f"crashed with return code {result.returncode}"
+    assert "RESULT True False" in result.stdout, result.stdout
