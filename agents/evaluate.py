@@ -290,30 +290,39 @@ def _bar_chart(summary: dict[str, dict], path: Path) -> None:
 
 
 def record_video(policy_spec: str, path: str, env_kwargs: dict, seed: int, algo: str | None = None,
-                 env_id: str = "JengaTower-v0", fps: int = 12, size: int = 320) -> int:
-    """Render one episode of a policy to an MP4 or GIF. :return: frames written"""
+                 env_id: str = "JengaTower-v0", fps: int = 12, size: int = 320, frame_every: int | None = None,
+                 final_frame: str | None = None) -> tuple[EpisodeResult, int]:
+    """Render one episode of a policy to an MP4 or GIF (every ``frame_every``-th step; default
+    real time at ``fps``), and its last frame to ``final_frame`` (PNG) if given.
+
+    :return: the episode's result and the number of frames written
+    """
     import imageio.v2 as imageio
 
     import jenga_gym  # noqa: F401
     from agents.policies import load_policy
 
+    suffix = Path(path).suffix.lower()
+    if suffix not in (".gif", ".mp4"):
+        raise ValueError(f"video path must end in .gif or .mp4, got {path!r}")
     kwargs = dict(env_kwargs, render_mode="rgb_array", render_size=(size, size))
     env = gym.make(env_id, **kwargs)
     policy = load_policy(policy_spec, env, algo, seed)
     frames: list = []
-    every = max(1, round(env.metadata["render_fps"] / fps))
-    run_episode(policy, env, seed, episode_options(env, env_kwargs, 0), frames=frames, frame_every=every)
+    every = frame_every or max(1, round(env.metadata["render_fps"] / fps))
+    result = run_episode(policy, env, seed, episode_options(env, env_kwargs, 0), name=policy_spec,
+                         frames=frames, frame_every=every)
     frames.append(env.render())
     env.close()
-    suffix = Path(path).suffix.lower()
-    if suffix not in (".gif", ".mp4"):
-        raise ValueError(f"video path must end in .gif or .mp4, got {path!r}")
+    if final_frame:
+        Path(final_frame).parent.mkdir(parents=True, exist_ok=True)
+        imageio.imwrite(final_frame, frames[-1])
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     if suffix == ".gif":
         imageio.mimsave(path, frames, duration=1000 / fps, loop=0)
     else:
         imageio.mimsave(path, frames, fps=fps, macro_block_size=1)
-    return len(frames)
+    return result, len(frames)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -359,7 +368,7 @@ def main(argv: list[str] | None = None) -> dict[str, dict]:
         for path in write_outputs(summary, results, args.output, settings):
             print(f"wrote {path}")
     if args.video:
-        n = record_video(args.policy[0], args.video, args.env_kwargs, args.seed, args.algo, args.env)
+        _, n = record_video(args.policy[0], args.video, args.env_kwargs, args.seed, args.algo, args.env)
         print(f"wrote {args.video} ({n} frames)")
     return summary
 

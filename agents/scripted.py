@@ -196,43 +196,34 @@ class ScriptedExpert:
 
 
 def main(argv: list[str] | None = None) -> None:
-    import gymnasium as gym
+    from agents.evaluate import record_video
 
-    import jenga_gym  # noqa: F401  (registers the environment)
-
-    parser = argparse.ArgumentParser(description="Run the scripted expert, optionally recording a video.")
-    parser.add_argument("--video", help="write the episode as MP4 or GIF to this path")
-    parser.add_argument("--blocks", type=int, default=3, help="blocks to place (1..54), default 3")
-    parser.add_argument("--start-layers", type=int, default=0, help="layers already built (0..17)")
+    parser = argparse.ArgumentParser(prog="python -m agents.scripted",
+                                     description="Run the scripted expert and record it as a GIF or MP4.")
+    parser.add_argument("--video", default="expert.gif", help="output .gif or .mp4 (default expert.gif)")
+    parser.add_argument("--blocks", type=int, default=3, help="blocks to place, 1..54 (default 3)")
+    parser.add_argument("--start-layers", type=int, default=0, help="layers already built (default 0)")
     parser.add_argument("--action-mode", choices=sorted(ACTION_SCALES), default="cartesian")
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--fps", type=int, default=12, help="video frames per second (every 2nd step at 12)")
+    parser.add_argument("--every", type=int, default=2, help="keep every N-th step as a frame (default 2)")
+    parser.add_argument("--fps", type=int, default=12, help="frames per second of the video (default 12)")
+    parser.add_argument("--size", type=int, default=320, help="frame width and height in pixels (default 320)")
+    parser.add_argument("--final-frame", help="also save the last frame as a PNG")
     args = parser.parse_args(argv)
-    env = gym.make("JengaTower-v0", blocks_per_episode=args.blocks, start_layers=args.start_layers,
-                   action_mode=args.action_mode, render_mode="rgb_array" if args.video else None,
-                   render_size=(320, 320))
-    expert = ScriptedExpert(args.action_mode)
-    obs, info = env.reset(seed=args.seed)
-    frames = []
-    every = max(1, round(env.metadata["render_fps"] / args.fps))
-    steps = 0
-    while True:
-        action, _ = expert.predict(obs)
-        obs, reward, terminated, truncated, info = env.step(action)
-        if args.video and steps % every == 0:
-            frames.append(env.render())
-        steps += 1
-        if terminated or truncated:
-            break
-    print(f"placed {info['blocks_placed']}/{info['blocks_to_place']} blocks in {steps} steps, "
-          f"{info['sim_time']:.1f} s simulated; success {info['is_success']}, collapsed {info['collapsed']}")
-    if args.video:
-        import imageio.v2 as imageio
-
-        imageio.mimsave(args.video, frames, fps=args.fps) if args.video.endswith(".gif") else \
-            imageio.mimsave(args.video, frames, fps=args.fps, macro_block_size=1)
-        print(f"wrote {args.video} ({len(frames)} frames)")
-    env.close()
+    if not 1 <= args.blocks <= 54:
+        parser.error(f"--blocks must be in [1, 54], got {args.blocks}")
+    max_layers = (54 - args.blocks) // 3
+    if not 0 <= args.start_layers <= max_layers:
+        parser.error(f"--start-layers must be in [0, {max_layers}] for --blocks {args.blocks}, got {args.start_layers}")
+    if args.every < 1 or args.fps < 1 or not 16 <= args.size <= 4096:
+        parser.error("--every and --fps must be >= 1 and --size in [16, 4096]")
+    env_kwargs = {"blocks_per_episode": args.blocks, "start_layers": args.start_layers, "action_mode": args.action_mode}
+    result, frames = record_video("scripted", args.video, env_kwargs, args.seed, fps=args.fps, size=args.size,
+                                  frame_every=args.every, final_frame=args.final_frame)
+    print(f"placed {result.blocks_placed}/{result.blocks_to_place} blocks in {result.steps} steps, "
+          f"{result.sim_time:.1f} s simulated, {result.wall_time:.1f} s wall; success {result.success}, "
+          f"collapsed {result.collapsed}")
+    print(f"wrote {args.video} ({frames} frames)" + (f" and {args.final_frame}" if args.final_frame else ""))
 
 
 if __name__ == "__main__":
