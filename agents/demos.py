@@ -448,20 +448,30 @@ def pretrain_policy(model, demos, epochs: int = 10, batch_size: int = 256, learn
     :param normalizer: a ``VecNormalize`` whose ``normalize_obs`` to apply, if training uses one
     :return: mean loss of each epoch
     """
+    data = to_transitions(_episodes(demos, root))
+    obs = data["observation"]
+    if normalizer is not None:
+        obs = normalizer.normalize_obs(obs)
+    return clone_actions(model, obs, data["action"], epochs, batch_size, learning_rate, seed)
+
+
+def clone_actions(model, observations: dict[str, np.ndarray], actions: np.ndarray, epochs: int = 10,
+                  batch_size: int = 256, learning_rate: float = 1e-3, seed: int = 0) -> list[float]:
+    """Fit the actor of an off-policy SB3 model to (observation, action) pairs (MSE on the
+    deterministic action); used by :func:`pretrain_policy` and by DAgger.
+
+    :return: mean loss of each epoch
+    """
     import torch as th
     import torch.nn.functional as F
 
     policy = model.policy
     actor = getattr(policy, "actor", None)
     if actor is None:
-        raise TypeError(f"pretrain_policy needs an off-policy actor (SAC, TD3, DDPG, TQC), not {type(model).__name__}")
-    data = to_transitions(_episodes(demos, root))
-    obs = data["observation"]
-    _check_shapes(obs, data["action"], {k: tuple(s.shape) for k, s in policy.observation_space.spaces.items()},
+        raise TypeError(f"behaviour cloning needs an off-policy actor (SAC, TD3, DDPG, TQC), not {type(model).__name__}")
+    _check_shapes(observations, actions, {k: tuple(s.shape) for k, s in policy.observation_space.spaces.items()},
                   int(np.prod(policy.action_space.shape)))
-    if normalizer is not None:
-        obs = normalizer.normalize_obs(obs)
-    target_np = data["action"].astype(np.float32)
+    target_np = np.asarray(actions, dtype=np.float32)
     if policy.squash_output:
         target_np = policy.scale_action(target_np).astype(np.float32)  # the actor's tanh range
     kwargs = {"deterministic": True} if "deterministic" in inspect.signature(actor.forward).parameters else {}
@@ -475,7 +485,7 @@ def pretrain_policy(model, demos, epochs: int = 10, batch_size: int = 256, learn
             order, total = rng.permutation(n), 0.0
             for start in range(0, n, batch_size):
                 idx = order[start:start + batch_size]
-                obs_t, _ = policy.obs_to_tensor({k: v[idx] for k, v in obs.items()})
+                obs_t, _ = policy.obs_to_tensor({k: v[idx] for k, v in observations.items()})
                 target = th.as_tensor(target_np[idx], device=policy.device)
                 loss = F.mse_loss(actor(obs_t, **kwargs), target)
                 optimizer.zero_grad()

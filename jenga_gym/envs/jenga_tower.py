@@ -243,7 +243,6 @@ class JengaTowerEnv(gym.Env):
         built = self.layers_at_start * self.layout.blocks_per_layer
         self.scene.reset(rng, built, self.home_q)
         self._slot_block = {slot: slot for slot in range(built)}
-        self._first_slot = built
         self._episode_slots = list(range(built, built + self.blocks_per_episode))
         self._placed: list[dict[str, float]] = []
         self._steps = 0
