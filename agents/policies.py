@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import json
 import zipfile
 from pathlib import Path
@@ -32,7 +33,7 @@ class RandomPolicy:
     """
 
     def __init__(self, action_space: gym.spaces.Box, seed: int | None = 0):
-        self.action_space = action_space
+        self.action_space = copy.deepcopy(action_space)  # its own random stream, not the env's
         self.action_space.seed(seed)
 
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
@@ -52,11 +53,16 @@ def algo_of_model(path: str | Path) -> str:
         raise FileNotFoundError(f"model file {str(path)!r} does not exist") from None
     except (zipfile.BadZipFile, KeyError, json.JSONDecodeError) as exc:
         raise ValueError(f"{str(path)!r} is not a readable Stable-Baselines3 model (.zip with 'data'): {exc}") from None
-    module = str(data.get("policy_class", {}).get("__module__", ""))
-    for name in ALGOS:
-        if f".{name}." in module:
-            return name
-    raise ValueError(f"cannot tell the algorithm of {str(path)!r} (policy module {module!r}); pass --algo")
+    # Each algorithm saves its own hyperparameters; DDPG is TD3 without delay and target noise.
+    if "top_quantiles_to_drop_per_net" in data:
+        return "tqc"
+    if "clip_range" in data and "n_steps" in data:
+        return "ppo"
+    if "target_entropy" in data:
+        return "sac"
+    if "policy_delay" in data:
+        return "ddpg" if data.get("policy_delay") == 1 and data.get("target_noise_clip") == 0.0 else "td3"
+    raise ValueError(f"cannot tell the algorithm of {str(path)!r} from its saved hyperparameters; pass --algo")
 
 
 def load_model(path: str | Path, algo: str | None = None, env: gym.Env | None = None):

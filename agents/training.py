@@ -84,14 +84,23 @@ def _algo_kwargs(hp: dict[str, Any], n_actions: int) -> dict[str, Any]:
     return kwargs
 
 
-def make_env(env_id: str, env_kwargs: dict, n_envs: int, seed: int):
-    """A vector environment of ``n_envs`` monitored copies (subprocesses when > 1)."""
-    from stable_baselines3.common.env_util import make_vec_env
-    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+def _make_registered(env_id: str, **env_kwargs):
+    """``gym.make`` after registering JengaTower-v0: subprocess workers start without it."""
+    import gymnasium as gym
 
     import jenga_gym  # noqa: F401
 
-    return make_vec_env(env_id, n_envs=n_envs, seed=seed, env_kwargs=env_kwargs,
+    return gym.make(env_id, **env_kwargs)
+
+
+def make_env(env_id: str, env_kwargs: dict, n_envs: int, seed: int):
+    """A vector environment of ``n_envs`` monitored copies (subprocesses when > 1)."""
+    from functools import partial
+
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
+    return make_vec_env(partial(_make_registered, env_id), n_envs=n_envs, seed=seed, env_kwargs=env_kwargs,
                         vec_env_cls=SubprocVecEnv if n_envs > 1 else DummyVecEnv)
 
 
@@ -178,7 +187,6 @@ def train(args: argparse.Namespace) -> Path:
 
     from agents.policies import _algos
 
-    algo_cls = _algos()[args.algo]
     if args.resume:
         run = Path(args.resume)
         if run.suffix == ".zip":
@@ -187,21 +195,28 @@ def train(args: argparse.Namespace) -> Path:
         if not config_path.exists():
             raise FileNotFoundError(f"--resume {str(args.resume)!r}: no config.yml in {str(run)!r}")
         config = yaml.safe_load(config_path.read_text())
+        args.algo, args.env = config["algo"], config["env"]  # the run's, whatever the flags say
         hp, env_kwargs = config["hyperparams"], config["env_kwargs"]
         n_timesteps = args.n_timesteps or config["n_timesteps"]
         n_envs, seed = config["n_envs"], config["seed"]
+        eval_episodes, pretrain_epochs = config["eval_episodes"], 0
     else:
         hp = load_hyperparams(args.algo, args.env, args.hyperparams)
         env_kwargs = {**hp.get("env_kwargs", {}), **args.env_kwargs}
+        # Flags given on the command line win over the YAML, the YAML over the built-in defaults.
+        pretrain_epochs = _first(args.pretrain_epochs, hp.get("pretrain_epochs"), 0)
+        eval_episodes = _first(args.eval_episodes, hp.get("eval_episodes"), 20)
         n_timesteps = int(args.n_timesteps or hp.get("n_timesteps", 100_000))
         n_envs = int(args.n_envs or hp.get("n_envs", 1))
         seed = args.seed
         run = next_run_folder(args.log_folder, args.algo, args.env)
         config = {"algo": args.algo, "env": args.env, "env_kwargs": env_kwargs, "hyperparams": hp,
                   "n_timesteps": n_timesteps, "n_envs": n_envs, "seed": seed, "demos": args.demos,
+                  "pretrain_epochs": pretrain_epochs, "eval_episodes": eval_episodes,
                   "command": " ".join(sys.argv)}
         _atomic(run / "config.yml", lambda tmp: tmp.write_text(yaml.safe_dump(config, sort_keys=False)))
     # One torch thread: two threads collapse to a quarter of the rate when anything else runs.
+    algo_cls = _algos()[args.algo]
     torch.set_num_threads(int(hp.get("torch_threads", 1)))
     set_random_seed(seed)
     env = make_env(args.env, env_kwargs, n_envs, seed)
@@ -220,9 +235,9 @@ def train(args: argparse.Namespace) -> Path:
         model = algo_cls(policy, env, seed=seed, device="cpu", verbose=0, tensorboard_log=str(run / "tb"), **algo_hp)
         demos = args.demos or hp.get("demos")
         if demos:
-            _use_demos(model, demos, int(hp.get("pretrain_epochs", args.pretrain_epochs)), args.algo)
+            _use_demos(model, demos, int(pretrain_epochs), args.algo)
     evaluator, checkpoint = _Callbacks.build(run, args.env, env_kwargs, args.eval_freq,
-                                             int(hp.get("eval_episodes", args.eval_episodes)), args.save_freq,
+                                             int(eval_episodes), args.save_freq,
                                              n_envs, seed)
     remaining = n_timesteps - model.num_timesteps
     start = time.perf_counter()
@@ -257,6 +272,11 @@ def train(args: argparse.Namespace) -> Path:
     if args.final_eval_episodes > 0:
         _final_comparison(run, model_path, args, env_kwargs)
     return run
+
+
+def _first(*values):
+    """The first value that is not None."""
+    return next(v for v in values if v is not None)
 
 
 def _use_demos(model, path: str, pretrain_epochs: int, algo: str) -> None:
@@ -303,9 +323,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--n-envs", type=int, help="parallel environments (subprocesses when > 1)")
     parser.add_argument("-conf", "--hyperparams", help="YAML file (default hyperparams/<algo>.yml)")
     parser.add_argument("--demos", help="demonstrations (from python -m agents.demos) to seed the replay buffer and pretrain")
-    parser.add_argument("--pretrain-epochs", type=int, default=0, help="behaviour-cloning epochs on --demos")
+    parser.add_argument("--pretrain-epochs", type=int, help="behaviour-cloning epochs on --demos (default: the YAML's, else 0)")
     parser.add_argument("--eval-freq", type=int, default=10_000, help="evaluate every N steps (0: never)")
-    parser.add_argument("--eval-episodes", type=int, default=20, help="episodes per periodic evaluation")
+    parser.add_argument("--eval-episodes", type=int, help="episodes per periodic evaluation (default: the YAML's, else 20)")
     parser.add_argument("--save-freq", type=int, default=10_000, help="checkpoint every N steps (0: never)")
     parser.add_argument("-f", "--log-folder", default="logs", help="runs go to <folder>/<algo>/<env>_<n>/")
     parser.add_argument("--resume", help="a run folder (or its model .zip) to continue")
@@ -324,7 +344,7 @@ def main(argv: list[str] | None = None) -> Path:
         if value is not None and value < 1:
             parser.error(f"--{name.replace('_', '-')} must be >= 1, got {value}")
     for name in ("eval_freq", "save_freq", "eval_episodes", "final_eval_episodes", "pretrain_epochs"):
-        if getattr(args, name) < 0:
+        if getattr(args, name) is not None and getattr(args, name) < 0:
             parser.error(f"--{name.replace('_', '-')} must be >= 0, got {getattr(args, name)}")
     if args.demos and not Path(args.demos).exists():
         parser.error(f"--demos {args.demos!r} does not exist")

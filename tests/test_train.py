@@ -1,0 +1,358 @@
+"""Training (train.py / agents.training): tiny runs of every algorithm, resume, demos, Ctrl-C, bad arguments.
+
+Every run is tiny: a few hundred steps, a 2000-transition buffer, [32, 32] networks and 40-step
+episodes (``steps_per_block: 40``, so HER can sample after ``learning_starts: 50``).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import torch
+import yaml
+
+torch.set_num_threads(1)
+
+import jenga_gym  # noqa: E402,F401
+from agents.evaluate import evaluate  # noqa: E402
+from agents.policies import load_model, load_policy  # noqa: E402
+from agents.training import OFF_POLICY, main, next_run_folder  # noqa: E402
+
+REPO = Path(__file__).resolve().parent.parent
+ENV = "JengaTower-v0"
+EPISODE_STEPS = 40
+ALGOS = ("sac", "td3", "ddpg", "tqc", "ppo")
+
+
+def _tiny_hyperparams(algo: str, **extra) -> dict:
+    """The repository's entry for ``algo``, shrunk."""
+    hp = yaml.safe_load((REPO / "hyperparams" / f"{algo}.yml").read_text())[ENV]
+    hp["env_kwargs"] = {**hp.get("env_kwargs", {}), "steps_per_block": EPISODE_STEPS}
+    hp["policy_kwargs"] = {**hp.get("policy_kwargs", {}), "net_arch": [32, 32]}
+    if algo == "ppo":
+        hp.update(n_steps=64, batch_size=32, n_epochs=2)
+    else:
+        hp.update(buffer_size=2000, learning_starts=50, batch_size=32)
+    hp.update(extra)
+    return hp
+
+
+def _write_yaml(path: Path, hp: dict) -> Path:
+    path.write_text(yaml.safe_dump({ENV: hp}))
+    return path
+
+
+@pytest.fixture(scope="module")
+def yamls(tmp_path_factory) -> dict[str, Path]:
+    folder = tmp_path_factory.mktemp("hyperparams")
+    return {algo: _write_yaml(folder / f"{algo}.yml", _tiny_hyperparams(algo)) for algo in ALGOS}
+
+
+def _args(algo: str, log: Path, conf: Path, n: int = 200, *extra: str) -> list[str]:
+    return ["--algo", algo, "-n", str(n), "-conf", str(conf), "-f", str(log), "--eval-freq", "0",
+            "--eval-episodes", "1", "--save-freq", "100", "--final-eval-episodes", "0", "--no-progress",
+            "--env-kwargs", "start_layers:17", *extra]
+
+
+def _progress(run: Path) -> int:
+    return yaml.safe_load((run / "progress.yml").read_text())["num_timesteps"]
+
+
+def _buffer_size(run: Path) -> int:
+    from stable_baselines3.common.save_util import load_from_pkl
+
+    return load_from_pkl(run / f"{ENV}_replay_buffer.pkl").size()
+
+
+@pytest.fixture(scope="module")
+def log_folder(tmp_path_factory) -> Path:
+    return tmp_path_factory.mktemp("logs")
+
+
+@pytest.fixture(scope="module")
+def trained(log_folder, yamls):
+    """``trained(algo)``: the folder of one tiny run of ``algo`` in the module's log folder (PPO on one env)."""
+    runs: dict[str, Path] = {}
+
+    def get(algo: str) -> Path:
+        if algo not in runs:
+            extra = ("--n-envs", "1") if algo == "ppo" else ()
+            runs[algo] = main(_args(algo, log_folder, yamls[algo], 200, *extra))
+        return runs[algo]
+
+    return get
+
+
+# -- every algorithm ---------------------------------------------------------------------------------
+@pytest.mark.parametrize("algo", ALGOS)
+def test_smoke_run(algo, trained, log_folder):
+    run = trained(algo)
+    assert run == log_folder / algo / f"{ENV}_1"
+    for name in (f"{ENV}.zip", "config.yml", "progress.yml", "timing.yml", "evaluations.npz", "best_model.zip",
+                 "learning_curve.png"):
+        assert (run / name).is_file(), name
+    assert (run / "tb").is_dir() and any((run / "tb").rglob("events.out.tfevents.*"))
+    assert (run / f"{ENV}_replay_buffer.pkl").is_file() == (algo in OFF_POLICY)
+    assert not [p.name for p in run.iterdir() if p.name.startswith(".")]  # no temporary left behind
+    assert not (run / "comparison").exists()  # --final-eval-episodes 0
+
+    config = yaml.safe_load((run / "config.yml").read_text())
+    assert config["algo"] == algo and config["env"] == ENV and config["n_timesteps"] == 200
+    assert config["env_kwargs"]["start_layers"] == 17  # the command line over the YAML's "random"
+    assert config["env_kwargs"]["steps_per_block"] == EPISODE_STEPS
+    assert config["n_envs"] == 1 and config["seed"] == 0
+    steps = _progress(run)
+    assert 200 <= steps < 200 + 64 + 1  # PPO rounds up to whole rollouts of 64
+    timing = yaml.safe_load((run / "timing.yml").read_text())
+    assert timing["num_timesteps"] == steps
+    curve = np.load(run / "evaluations.npz")
+    assert curve["timesteps"].tolist() == [steps] and curve["successes"].shape == (1, 1)
+
+    model_path = run / f"{ENV}.zip"
+    env = gym.make(ENV, **config["env_kwargs"])
+    try:
+        policy = load_policy(str(model_path), env)  # the algorithm read from the file
+        assert policy.num_timesteps == steps
+        action, _ = policy.predict(env.reset(seed=0)[0], deterministic=True)
+        assert np.shape(action) == (5,)
+    finally:
+        env.close()
+    results = evaluate([str(model_path)], config["env_kwargs"], episodes=1, algo="ppo" if algo == "ppo" else None,
+                       progress=False)
+    (episode,) = results[str(model_path)]
+    assert episode.start_layers == 17 and 1 <= episode.steps <= EPISODE_STEPS
+
+
+def test_run_folders_increment(trained, log_folder, yamls):
+    first = trained("sac")
+    second = main(_args("sac", log_folder, yamls["sac"], 200))
+    assert (first.name, second.name) == (f"{ENV}_1", f"{ENV}_2")
+    assert second.parent == first.parent == log_folder / "sac"
+    assert (second / f"{ENV}.zip").is_file()
+
+
+def test_next_run_folder(tmp_path):
+    assert next_run_folder(tmp_path, "td3", ENV) == tmp_path / "td3" / f"{ENV}_1"
+    assert next_run_folder(tmp_path, "td3", ENV) == tmp_path / "td3" / f"{ENV}_2"
+    (tmp_path / "td3" / f"{ENV}_7").mkdir()
+    (tmp_path / "td3" / f"{ENV}_old").mkdir()
+    assert next_run_folder(tmp_path, "td3", ENV) == tmp_path / "td3" / f"{ENV}_8"
+    assert next_run_folder(tmp_path, "sac", ENV) == tmp_path / "sac" / f"{ENV}_1"
+    assert all(p.is_dir() for p in (tmp_path / "td3").iterdir())
+
+
+# -- resume ----------------------------------------------------------------------------------------
+def test_resume_continues_steps_and_buffer(tmp_path, yamls, capsys):
+    run = main(_args("sac", tmp_path, yamls["sac"], 200))
+    assert _progress(run) == 200
+    first_buffer = _buffer_size(run)
+    assert first_buffer == 200
+    config_before = (run / "config.yml").read_text()
+    capsys.readouterr()
+
+    again = main(["--resume", str(run), "-n", "400", "--eval-freq", "0", "--eval-episodes", "1", "--save-freq", "100",
+                  "--final-eval-episodes", "0", "--no-progress"])
+    out = capsys.readouterr().out
+    assert again == run
+    assert f"resuming {run} at 200 steps" in out
+    assert sorted(p.name for p in run.parent.iterdir()) == [f"{ENV}_1"]  # no new run folder
+    assert _progress(run) == 400
+    assert load_model(run / f"{ENV}.zip").num_timesteps == 400
+    assert _buffer_size(run) == 400 > first_buffer  # the first run's transitions were reloaded
+    assert (run / "config.yml").read_text() == config_before
+    assert np.load(run / "evaluations.npz")["timesteps"].tolist() == [200, 400]  # the curve goes on
+    assert yaml.safe_load((run / "timing.yml").read_text())["num_timesteps"] == 400
+
+    # Resuming a finished run (given by its model file) trains no further.
+    main(["--resume", str(run / f"{ENV}.zip"), "--eval-freq", "0", "--final-eval-episodes", "0", "--no-progress"])
+    assert "resuming" in capsys.readouterr().out
+    assert _progress(run) == 400
+
+
+def test_resume_reads_the_algorithm_of_the_run(trained, tmp_path):
+    run = shutil.copytree(trained("td3"), tmp_path / "td3" / f"{ENV}_1")
+    main(["--resume", str(run), "-n", "300", "--eval-freq", "0", "--final-eval-episodes", "0", "--no-progress"])
+    assert _progress(run) == 300
+    assert type(load_model(run / f"{ENV}.zip")).__name__ == "TD3"
+
+
+# -- demonstrations --------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def demos(tmp_path_factory):
+    from agents.demos import record_demos
+
+    path = tmp_path_factory.mktemp("demos") / "scripted"
+    rec = record_demos(2, env_kwargs={"start_layers": 17}, path_or_id=path, progress=False)
+    assert rec.episodes == 2 and rec.transitions > 0
+    return path, rec
+
+
+def test_demos_seed_the_buffer_and_pretrain(demos, tmp_path, yamls, capsys):
+    path, rec = demos
+    run = main(_args("sac", tmp_path, yamls["sac"], 200, "--demos", str(path), "--pretrain-epochs", "1"))
+    out = capsys.readouterr().out
+    assert f"replay buffer seeded with {rec.transitions} demonstration transitions from {path}" in out
+    assert f"policy pretrained on {path} for 1 epochs" in out
+    assert yaml.safe_load((run / "config.yml").read_text())["demos"] == str(path)
+    assert _progress(run) == 200
+    assert _buffer_size(run) == rec.transitions + 200
+    env = gym.make(ENV, start_layers=17)
+    try:
+        load_policy(str(run / f"{ENV}.zip"), env)
+    finally:
+        env.close()
+
+
+@pytest.fixture(scope="module")
+def yaml_vs_flags(demos, tmp_path_factory):
+    """A run whose YAML sets pretrain_epochs 3 and eval_episodes 2 while the command line says 1 and 1."""
+    import contextlib
+    import io
+
+    folder = tmp_path_factory.mktemp("override")
+    conf = _write_yaml(folder / "sac.yml", _tiny_hyperparams("sac", pretrain_epochs=3, eval_episodes=2))
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        run = main(_args("sac", folder, conf, 200, "--demos", str(demos[0]), "--pretrain-epochs", "1")
+                   + ["--eval-episodes", "1"])
+    return run, out.getvalue()
+
+
+def test_pretrain_epochs_flag_wins_over_yaml(yaml_vs_flags):
+    run, out = yaml_vs_flags
+    assert "for 1 epochs" in out, out
+
+
+def test_eval_episodes_flag_wins_over_yaml(yaml_vs_flags):
+    run, out = yaml_vs_flags
+    assert np.load(run / "evaluations.npz")["successes"].shape[1] == 1
+
+
+# -- the closing comparison ------------------------------------------------------------------------
+def test_final_comparison_with_the_scripted_expert(tmp_path, yamls, capsys):
+    args = _args("sac", tmp_path, yamls["sac"], 200)
+    args[args.index("--final-eval-episodes") + 1] = "2"
+    run = main(args + ["--eval-seed", "3"])
+    out = capsys.readouterr().out
+    assert "evaluating the learned policy beside the scripted expert on 2 seeds" in out
+    model = str(run / f"{ENV}.zip")
+    for name in ("results.json", "results.md", "success.png"):
+        assert (run / "comparison" / name).is_file()
+    data = json.loads((run / "comparison" / "results.json").read_text())
+    assert list(data["episodes"]) == [model, "scripted"] == list(data["summary"])
+    for name in (model, "scripted"):
+        assert [e["seed"] for e in data["episodes"][name]] == [3, 4]
+        assert [e["start_layers"] for e in data["episodes"][name]] == [17, 17]
+        assert data["summary"][name]["episodes"] == 2
+    assert data["settings"]["episodes"] == 2 and data["settings"]["seed"] == 3
+    assert data["settings"]["env_kwargs"]["start_layers"] == 17
+
+
+def test_final_comparison_of_ppo(tmp_path, yamls):
+    args = _args("ppo", tmp_path, yamls["ppo"], 64, "--n-envs", "1")
+    args[args.index("--final-eval-episodes") + 1] = "1"
+    run = main(args)
+    assert (run / "comparison" / "results.json").is_file()
+
+
+# -- parallel environments -------------------------------------------------------------------------
+def test_train_py_with_two_envs(tmp_path, yamls):
+    """PPO's YAML asks for 2 environments (subprocesses): through train.py."""
+    proc = subprocess.run([sys.executable, "train.py", *_args("ppo", tmp_path, yamls["ppo"], 128)], cwd=REPO,
+                          capture_output=True, text=True, timeout=240)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    run = tmp_path / "ppo" / f"{ENV}_1"
+    assert yaml.safe_load((run / "config.yml").read_text())["n_envs"] == 2
+    assert _progress(run) == 128  # one rollout of 64 steps in each of the 2 environments
+    assert f"saved {run / (ENV + '.zip')}" in proc.stdout
+
+
+def test_in_process_training_with_two_envs(tmp_path, yamls):
+    run = main(_args("ppo", tmp_path, yamls["ppo"], 128, "--n-envs", "2"))
+    assert _progress(run) == 128
+
+
+# -- Ctrl-C / kill ---------------------------------------------------------------------------------
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_interrupt_saves_and_exits_cleanly(sig, tmp_path, yamls):
+    args = _args("sac", tmp_path, yamls["sac"], 100_000)
+    args[args.index("--save-freq") + 1] = "100000"  # the model on disk comes from the interrupt, not a checkpoint
+    run = tmp_path / "sac" / f"{ENV}_1"
+    # SIGINT at its default disposition in the child, so Python turns it into KeyboardInterrupt even
+    # when the test runner was started with SIGINT ignored (a background job).
+    proc = subprocess.Popen([sys.executable, "train.py", *args], cwd=REPO, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    try:
+        deadline = time.monotonic() + 120
+        while not (run / "config.yml").exists():
+            assert proc.poll() is None, proc.communicate()
+            assert time.monotonic() < deadline, "no config.yml after 120 s"
+            time.sleep(0.2)
+        time.sleep(8 if sig == signal.SIGINT else 6)
+        assert proc.poll() is None, proc.communicate()
+        proc.send_signal(sig)
+        out, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.communicate()
+    assert proc.returncode == 0, err[-3000:]
+    assert "interrupted at" in out and "saving" in out
+    assert "Traceback" not in err
+    steps = _progress(run)
+    assert 0 < steps < 100_000
+    assert f"saved {run / (ENV + '.zip')} ({steps} steps" in out
+    model = load_model(run / f"{ENV}.zip")
+    assert model.num_timesteps == steps
+    # The buffer was saved too (an interrupt between counting a step and storing it loses that one).
+    assert min(steps, 2000) - 1 <= _buffer_size(run) <= min(steps, 2000)
+    assert not (run / "comparison").exists()  # no closing comparison after an interrupt
+
+
+# -- bad arguments ---------------------------------------------------------------------------------
+@pytest.mark.parametrize("argv, message", [
+    (["--algo", "foo"], "argument --algo: invalid choice: 'foo'"),
+    (["-n", "0"], "--n-timesteps must be >= 1, got 0"),
+    (["--n-envs", "0"], "--n-envs must be >= 1, got 0"),
+    (["--eval-freq", "-1"], "--eval-freq must be >= 0, got -1"),
+    (["--save-freq", "-5"], "--save-freq must be >= 0, got -5"),
+    (["--eval-episodes", "-1"], "--eval-episodes must be >= 0"),
+    (["--final-eval-episodes", "-1"], "--final-eval-episodes must be >= 0"),
+    (["--pretrain-epochs", "-1"], "--pretrain-epochs must be >= 0"),
+    (["--demos", "missing/path"], "--demos 'missing/path' does not exist"),
+    (["--env-kwargs", "badentry"], "--env-kwargs entries must look like key:value, got 'badentry'"),
+    (["--hyperparams", "missing.yml"], "hyperparameter file 'missing.yml' does not exist"),
+    (["--env", "NoSuchEnv-v0"], "has no entry for 'NoSuchEnv-v0'"),
+    (["--resume", "{tmp}"], "--resume '{tmp}': no config.yml"),
+])
+def test_bad_arguments(argv, message, tmp_path, capsys):
+    argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
+    message = message.replace("{tmp}", str(tmp_path))
+    logs = tmp_path / "logs"
+    with pytest.raises(SystemExit) as info:
+        main(["-f", str(logs), "--no-progress", *argv])
+    assert info.value.code == 2
+    err = capsys.readouterr().err
+    assert message in err
+    assert "error:" in err
+    assert not list(logs.glob("*/*_*"))  # no run folder made
+
+
+def test_bad_arguments_on_the_command_line(tmp_path):
+    for argv, message in ((["--algo", "foo"], "invalid choice"), (["-conf", str(tmp_path / "missing.yml")], "does not exist")):
+        proc = subprocess.run([sys.executable, "train.py", "-f", str(tmp_path / "logs"), *argv], cwd=REPO,
+                              capture_output=True, text=True, timeout=120)
+        assert proc.returncode == 2, proc.stderr
+        assert message in proc.stderr and "Traceback" not in proc.stderr
+    assert not (tmp_path / "logs" / "sac").exists() or not list((tmp_path / "logs" / "sac").iterdir())
