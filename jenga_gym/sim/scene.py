@@ -13,11 +13,12 @@ from jenga_gym.sim.blocks import Blocks
 from jenga_gym.sim.config import PhysicsConfig
 from jenga_gym.sim.suction import Suction
 from jenga_gym.sim.world import World
+from jenga_gym.success import CRITERIA
 from jenga_gym.tower import TowerLayout
 
 __all__ = ["FeederConfig", "JengaScene", "REST_SPEED"]
 
-REST_SPEED = 0.005  # m/s: a block slower than this rests (DESIGN.md section 5)
+REST_SPEED = CRITERIA.rest_speed  # m/s: a block slower than this rests
 _REST_ANGULAR_SPEED = 0.1  # rad/s: 3.75 mm/s at a block's end
 # Seeded noise of the blocks of a pre-built tower: well inside the 0.8 mm gap.
 _BUILT_NOISE_XY = 0.0003

@@ -63,13 +63,6 @@ class Suction:
                 return index
         return None
 
-    def try_attach(self) -> int | None:
-        """Seal onto a block whose top face the cup touches. :return: the block's index, or None."""
-        index = self.touched_block()
-        if index is not None:
-            self.attach(index)
-        return index
-
     def attach(self, index: int) -> None:
         """Seal onto block ``index`` where it is relative to the cup (it must be dynamic)."""
         if index in self.blocks.frozen:
