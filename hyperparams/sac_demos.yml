@@ -2,11 +2,11 @@
 # buffer starts with them and the actor is behaviour-cloned first; a small entropy
 # coefficient keeps SAC from trading the cloned behaviour for entropy early on.
 JengaTower-v0:
-  n_timesteps: 150000
+  n_timesteps: 100000
   env_kwargs: {action_mode: cartesian, blocks_per_episode: 1, start_layers: random, reward_type: sparse}
   policy: MultiInputPolicy
   demos: out/demos/scripted_cartesian
-  pretrain_epochs: 50
+  pretrain_epochs: 150
   buffer_size: 300000
   batch_size: 256
   gamma: 0.95
