@@ -376,11 +376,11 @@ class JengaTowerEnv(gym.Env):
         """The finished tower stands for ``stand_time`` s with every block dynamic."""
         before, _ = self.scene.blocks.poses()
         self.scene.stand(self.criteria.stand_time)
-        after, _ = self.scene.blocks.poses()
+        after, quats = self.scene.blocks.poses()
         tower = [self._slot_block[s] for s in range(self.layout.n_blocks)]
         moved = np.linalg.norm(after[tower] - before[tower], axis=1).max()
         off = np.linalg.norm(after[tower] - self._slot_centres, axis=1).max()
-        self._positions, self._quats = after, self.scene.blocks.poses()[1]
+        self._positions, self._quats = after, quats
         return bool(moved <= self.criteria.disturbance_tolerance and off <= self.criteria.collapse_distance)
 
     def _info(self, judged: dict[str, Any]) -> dict[str, Any]:
