@@ -29,8 +29,7 @@ REPO = Path(__file__).resolve().parent.parent
 HYPERPARAMS_DIR = REPO / "hyperparams"
 OFF_POLICY = ("sac", "td3", "ddpg", "tqc")
 # Keys of a hyperparameter entry that are not arguments of the algorithm.
-_OWN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "demos", "pretrain_epochs", "torch_threads",
-             "normalize", "eval_episodes")
+_OWN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "demos", "pretrain_epochs", "torch_threads", "eval_episodes")
 
 
 def load_hyperparams(algo: str, env_id: str, path: str | Path | None = None) -> dict[str, Any]:

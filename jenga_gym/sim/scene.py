@@ -158,9 +158,7 @@ class JengaScene:
     def _freeze_settled(self) -> None:
         """Freeze the tower's blocks more than ``dynamic_layers`` layers below its top."""
         layers = self.physics.dynamic_layers
-        if layers is None or not self.blocks.bodies:
-            return
-        if not self.tower_blocks:
+        if layers is None or not self.tower_blocks:
             return
         positions, _ = self.blocks.poses()
         in_tower = np.zeros(len(positions), dtype=bool)
