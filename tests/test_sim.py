@@ -543,3 +543,24 @@ def test_tall_tower_stands_with_zero_action_full_preset():
         assert info["disturbance"] < 0.001
     finally:
         env.close()
+
+
+@pytest.mark.parametrize("preset, free_air", [("fast", 10), ("full", 50)])
+def test_solver_iterations_drop_only_while_the_held_block_is_clear(preset, free_air):
+    scene, rng = new_scene(physics=PhysicsConfig.preset(preset))
+    full = scene.physics.solver_iterations
+    try:
+        b = scene.present_block(rng)
+        assert scene.world._solver_iterations == full
+        pick(scene, b)
+        top = block_position(scene, b) + [0, 0, H / 2]
+        drive(scene, top + [0, 0, 0.004], True)  # lifted 4 mm: the table is within the margin
+        assert scene.world._solver_iterations == full
+        drive(scene, top + [0, 0, 0.10], True)  # 10 cm up: nothing within 2 cm
+        scene.step(scene.arm.goal, True)
+        assert scene.suction.held == b
+        assert scene.world._solver_iterations == free_air
+        scene.step(scene.arm.goal, False)  # released: back to the full count
+        assert scene.world._solver_iterations == full
+    finally:
+        scene.close()

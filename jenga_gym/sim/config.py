@@ -25,6 +25,9 @@ class PhysicsConfig:
         every block rests, so placement, disturbance and collapse are always judged with every
         block dynamic. ``None`` keeps every block dynamic all the time (slowest, most faithful:
         a hard knock on the top then also moves the lower layers at once).
+    :param free_air_iterations: solver iterations while the held block is clear (by 2 cm) of
+        every other body: only its suction constraint is then in the solver, and it converges in
+        a few; ``None`` keeps ``solver_iterations`` throughout.
     :param sleeping: let resting blocks fall asleep (Bullet deactivation); contact wakes them.
     :param gravity: (m/s^2)
     """
@@ -34,6 +37,7 @@ class PhysicsConfig:
     control_frequency: float = 24.0
     block_friction: float = 0.7
     dynamic_layers: int | None = 2
+    free_air_iterations: int | None = 10
     sleeping: bool = True
     gravity: float = 9.81
 
@@ -51,6 +55,9 @@ class PhysicsConfig:
             raise ValueError(f"block_friction must be in [0.05, 2], got {self.block_friction!r}")
         if self.dynamic_layers is not None and not (isinstance(self.dynamic_layers, int) and self.dynamic_layers >= 1):
             raise ValueError(f"dynamic_layers must be None or an int >= 1, got {self.dynamic_layers!r}")
+        if self.free_air_iterations is not None and not (
+                isinstance(self.free_air_iterations, int) and 1 <= self.free_air_iterations <= 500):
+            raise ValueError(f"free_air_iterations must be None or an int in [1, 500], got {self.free_air_iterations!r}")
         if not (math.isfinite(self.gravity) and 0.0 <= self.gravity <= 20.0):
             raise ValueError(f"gravity must be in [0, 20] m/s^2, got {self.gravity!r}")
 
@@ -70,8 +77,8 @@ class PhysicsConfig:
         (1/1000 s, no freezing: the tower's drift halves, at about twice the cost of ``"full"``)."""
         presets = {
             "fast": cls(),
-            "full": cls(dynamic_layers=None),
-            "precise": cls(time_step=1.0 / 1000.0, solver_iterations=50, dynamic_layers=None),
+            "full": cls(dynamic_layers=None, free_air_iterations=None),
+            "precise": cls(time_step=1.0 / 1000.0, solver_iterations=50, dynamic_layers=None, free_air_iterations=None),
         }
         if name not in presets:
             raise ValueError(f"physics preset must be one of {sorted(presets)}, got {name!r}")

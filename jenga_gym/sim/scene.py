@@ -24,6 +24,9 @@ _REST_ANGULAR_SPEED = 0.1  # rad/s: 3.75 mm/s at a block's end
 _BUILT_NOISE_XY = 0.0003
 _BUILT_NOISE_YAW = math.radians(0.3)
 _SETTLE_TIME = 0.05  # s of physics letting a pre-built tower's contacts form
+# m around a held block inside which another body brings back the full solver iterations:
+# more than a control step's travel at full speed (0.36 m/s x 1/24 s = 15 mm).
+_FREE_AIR_MARGIN = 0.02
 
 
 @dataclass(frozen=True)
@@ -116,6 +119,7 @@ class JengaScene:
         if self.suction.set(suction_on):
             self._wake_tower()
         cfg = self.physics
+        self._choose_solver_iterations()
         setpoints = self.arm.plan_substeps(cfg.substeps, cfg.time_step)
         for setpoint in setpoints:
             self.arm.command(setpoint)
@@ -129,6 +133,22 @@ class JengaScene:
         if self.settling and self.all_at_rest():
             self.settling = False
             self._freeze_settled()
+
+    def _choose_solver_iterations(self) -> None:
+        """Fewer solver iterations while the held block is in free air.
+
+        The iterations are there for the stack's contacts; a block carried clear of everything
+        only has its suction constraint in the solver, which converges in a few. Anything within
+        ``_FREE_AIR_MARGIN`` of the held block (a neighbour, the tower, the table) brings the full
+        count back before contact can happen within the step.
+        """
+        cfg = self.physics
+        want = cfg.solver_iterations
+        held = self.suction.held
+        if cfg.free_air_iterations is not None and held is not None:
+            if not self.world.bodies_near(self.blocks.bodies[held], _FREE_AIR_MARGIN, ignore=(self.arm.body,)):
+                want = min(cfg.free_air_iterations, want)
+        self.world.set_solver_iterations(want)
 
     def stand(self, duration: float) -> None:
         """Let everything run for ``duration`` s with every block dynamic, the arm holding still."""

@@ -66,6 +66,7 @@ class World:
             deterministicOverlappingPairs=1,
             physicsClientId=c,
         )
+        self._solver_iterations = cfg.solver_iterations
         p.setGravity(0, 0, -cfg.gravity, physicsClientId=c)
         shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=TABLE_HALF_EXTENTS, physicsClientId=c)
         visual = p.createVisualShape(
@@ -76,6 +77,19 @@ class World:
         )
         p.changeDynamics(self.table, -1, lateralFriction=cfg.block_friction, restitution=0.0, physicsClientId=c)
         self.sim_time = 0.0
+
+    def set_solver_iterations(self, iterations: int) -> None:
+        """Change the solver's iterations (a cheap call, made only when the number changes)."""
+        if iterations != self._solver_iterations:
+            p.setPhysicsEngineParameter(numSolverIterations=iterations, physicsClientId=self.client)
+            self._solver_iterations = iterations
+
+    def bodies_near(self, body: int, margin: float, ignore: tuple[int, ...] = ()) -> bool:
+        """Whether any other body's bounding box comes within ``margin`` (m) of ``body``'s."""
+        lo, hi = p.getAABB(body, physicsClientId=self.client)
+        found = p.getOverlappingObjects([v - margin for v in lo], [v + margin for v in hi],
+                                        physicsClientId=self.client) or ()
+        return any(other != body and other not in ignore for other, _ in found)
 
     def step(self) -> None:
         p.stepSimulation(physicsClientId=self.client)
