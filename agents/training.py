@@ -260,14 +260,15 @@ def train(args: argparse.Namespace) -> Path:
          "steps_per_second": round(max(model.num_timesteps - (n_timesteps - remaining), 0) / max(wall, 1e-9), 1)})))
     print(f"saved {model_path} ({model.num_timesteps} steps, {wall:.0f} s)", flush=True)
     env.close()
-    if interrupted:
-        return run
-    if not evaluator.timesteps or evaluator.timesteps[-1] != model.num_timesteps:
+    if not interrupted and (not evaluator.timesteps or evaluator.timesteps[-1] != model.num_timesteps):
         evaluator.init_callback(model)
         evaluator.num_timesteps = model.num_timesteps
         evaluator.evaluate()
     evaluator.env.close()
-    _learning_curve(run)
+    if (run / "evaluations.npz").exists():
+        _learning_curve(run)
+    if interrupted:
+        return run
     if args.final_eval_episodes > 0:
         _final_comparison(run, model_path, args, env_kwargs)
     return run
