@@ -90,7 +90,8 @@ PRESETS = ("fast", "full")
 PRESET_TRADES = {
     "fast": "only the top dynamic_layers layers of the settled tower are in the solver while a block is "
             "handled (the rest frozen: static, asleep); after every release the whole tower is dynamic "
-            "until every block rests, so placement/collapse are judged with every block dynamic",
+            "until every block rests, so placement/collapse are judged with every block dynamic; a held "
+            "block clear of everything by 2 cm is solved with fewer iterations",
     "full": "every block dynamic all the time: slowest, most faithful (a hard knock on the top also "
             "moves the lower layers at once)",
 }
@@ -318,7 +319,8 @@ def main(argv: list[str] | None = None) -> int:
     for preset in PRESETS:
         cfg = PhysicsConfig.preset(preset)
         print(f"  {preset}: dt 1/{1 / cfg.time_step:.0f} s, {cfg.solver_iterations} solver iterations, "
-              f"{cfg.substeps} substeps per env step, dynamic_layers {cfg.dynamic_layers}, sleeping {cfg.sleeping}: "
+              f"{cfg.substeps} substeps per env step, dynamic_layers {cfg.dynamic_layers}, free_air_iterations "
+              f"{cfg.free_air_iterations}, sleeping {cfg.sleeping}: "
               f"{PRESET_TRADES[preset]}")
     print("  ok: all 3 placed, no collapse and the finished tower stood 2 s (is_success); sim s includes that stand test")
 
