@@ -31,6 +31,11 @@ def _wrap(angle: float) -> float:
     return math.remainder(angle, 2 * math.pi)
 
 
+def _rotate_z(v: np.ndarray, angle: float) -> np.ndarray:
+    c, s = math.cos(angle), math.sin(angle)
+    return np.array([c * v[0] - s * v[1], s * v[0] + c * v[1], v[2]])
+
+
 def _yaw_in_range(yaw: float, q1: float) -> float:
     """The tool heading equivalent to ``yaw`` for a block (mod pi) with q5 nearest 0.
 
@@ -151,15 +156,11 @@ class ScriptedExpert:
             return np.array([top[0], top[1], top[2] - 0.004]), yaw, True, step
 
         # Holding: where must the tool go so that the block lands in its slot?
-        rel = block - tool
-        c, s = math.cos(-tool_yaw), math.sin(-tool_yaw)
-        offset_in_tool = np.array([c * rel[0] - s * rel[1], s * rel[0] + c * rel[1], rel[2]])
+        # The block sits where the cup sealed: keep that offset, turned to the placing heading.
+        offset_in_tool = _rotate_z(block - tool, -tool_yaw)
         block_in_tool = 0.5 * math.atan2(*obs_field(o, "block_yaw_in_tool_cos_sin_2")[::-1])
         place_yaw = _yaw_in_range(slot_yaw - block_in_tool, q1_slot)
-        c, s = math.cos(place_yaw), math.sin(place_yaw)
-        rotated = np.array([c * offset_in_tool[0] - s * offset_in_tool[1], s * offset_in_tool[0] + c * offset_in_tool[1],
-                            offset_in_tool[2]])
-        place = slot - rotated + np.array([0.0, 0.0, _RELEASE_HEIGHT])
+        place = slot - _rotate_z(offset_in_tool, place_yaw) + np.array([0.0, 0.0, _RELEASE_HEIGHT])
         xy_err = math.hypot(*(tool[:2] - place[:2]))
         yaw_err = abs(math.remainder(tool_yaw - place_yaw, math.pi))
         descending = tool[2] < carry_z - 0.01 and xy_err < 0.01
