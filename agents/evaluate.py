@@ -94,7 +94,7 @@ _WORKER: dict = {}
 
 def _worker_episode(task: tuple) -> EpisodeResult:
     import jenga_gym  # noqa: F401  (registers the environment in a spawned process)
-    from agents.policies import load_policy
+    from agents.policies import RandomPolicy, load_policy
 
     spec, algo, env_id, env_kwargs, seed, index = task
     key = (spec, algo, env_id, json.dumps(env_kwargs, sort_keys=True))
@@ -104,6 +104,8 @@ def _worker_episode(task: tuple) -> EpisodeResult:
         env = gym.make(env_id, **env_kwargs)
         _WORKER.update(key=key, env=env, policy=load_policy(spec, env, algo, seed=seed))
     env, policy = _WORKER["env"], _WORKER["policy"]
+    if isinstance(policy, RandomPolicy):
+        policy.seed(seed)
     return run_episode(policy, env, seed, episode_options(env, env_kwargs, index), name=spec)
 
 

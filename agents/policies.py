@@ -34,6 +34,11 @@ class RandomPolicy:
 
     def __init__(self, action_space: gym.spaces.Box, seed: int | None = 0):
         self.action_space = copy.deepcopy(action_space)  # its own random stream, not the env's
+        self.seed(seed)
+
+    def seed(self, seed: int | None) -> None:
+        """Restart the random stream (the evaluation does so per episode, so results do not
+        depend on how episodes are shared among workers)."""
         self.action_space.seed(seed)
 
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
