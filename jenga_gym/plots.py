@@ -474,7 +474,7 @@ def plot_learning_curve(curves: dict[str, tuple[np.ndarray, np.ndarray]], expert
     ax.set_ylabel("success rate (eval episodes)")
     ax.set_ylim(-0.02, 1.02)
     ax.grid(alpha=0.3)
-    ax.legend(loc="lower right", fontsize=8)
+    ax.legend(loc="center right", fontsize=8)
     ax.set_title(title)
     fig.tight_layout()
     return fig
