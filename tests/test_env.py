@@ -846,3 +846,26 @@ def test_make_close_cycles_leave_no_connection():
         assert max(ids) <= probe
     finally:
         p.disconnect(after)
+
+
+def test_start_held_curriculum():
+    """Episodes may start with the block in the cup above its slot; the default starts at the feeder."""
+    env = make(start_held=1.0, start_layers=4)
+    try:
+        obs, info = env.reset(seed=3)
+        assert info["block_held"] and obs_field(obs["observation"], "suction_on_held").tolist() == [1.0, 1.0]
+        above = -obs_field(obs["observation"], "slot_minus_block")
+        assert np.hypot(*above[:2]) <= 0.0285 and 0.02 <= above[2] <= 0.065
+        obs, info = env.reset(seed=3, options={"start_held": False})
+        assert not info["block_held"]
+        assert obs_field(obs["observation"], "block_position")[0] < -0.2  # at the feeder
+    finally:
+        env.close()
+    default = make()
+    try:
+        assert not any(default.reset(seed=s)[1]["block_held"] for s in range(5))
+    finally:
+        default.close()
+    for bad in (-0.1, 1.5, True, "yes"):
+        with pytest.raises(ValueError, match="start_held must be a probability"):
+            JengaTowerEnv(start_held=bad).close()

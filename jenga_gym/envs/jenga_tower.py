@@ -147,6 +147,9 @@ class JengaTowerEnv(gym.Env):
     feeder_jitter_yaw     feeder yaw jitter half-width (rad), default 15 deg
     physics               ``"fast"`` (default), ``"full"``, ``"precise"`` or a PhysicsConfig
     steps_per_block       time limit per block of the episode, default 200 (8.3 s)
+    start_held            curriculum: probability that an episode starts with its first block
+                          already in the cup, 2-6 cm above its slot (default 0: from the feeder;
+                          ``reset(options={"start_held": True})`` forces it)
     render_size           (width, height) of ``rgb_array`` frames, default (480, 480)
     ====================  ===========================================================
     """
@@ -164,6 +167,7 @@ class JengaTowerEnv(gym.Env):
         feeder_jitter_yaw: float = math.radians(15.0),
         physics: str | PhysicsConfig = "fast",
         steps_per_block: int = _STEPS_PER_BLOCK,
+        start_held: float = 0.0,
         render_size: tuple[int, int] = (480, 480),
         spec: ArmSpec | None = None,
         layout: TowerLayout | None = None,
@@ -192,6 +196,9 @@ class JengaTowerEnv(gym.Env):
         if not (len(render_size) == 2 and all(isinstance(v, (int, np.integer)) and not isinstance(v, bool)
                                               and 16 <= v <= 4096 for v in render_size)):
             raise ValueError(f"render_size must be (width, height) with ints in [16, 4096], got {render_size!r}")
+        if isinstance(start_held, bool) or not (isinstance(start_held, (int, float)) and 0.0 <= start_held <= 1.0):
+            raise ValueError(f"start_held must be a probability in [0, 1], got {start_held!r}")
+        self.start_held = float(start_held)
         if isinstance(physics, str):
             physics = PhysicsConfig.preset(physics)
         elif not isinstance(physics, PhysicsConfig):
@@ -248,7 +255,9 @@ class JengaTowerEnv(gym.Env):
         self._steps = 0
         self._tower_stood: bool | None = None
         self._next_block_pending = False
-        self._start_block(rng)
+        held = options.get("start_held", None)
+        held = bool(rng.random() < self.start_held) if held is None else bool(held)
+        self._start_block(rng, held=held)
         self._reset_done = True
         self._read_state()
         judged = self._judge()
@@ -319,14 +328,24 @@ class JengaTowerEnv(gym.Env):
         self.scene.close()
 
     # -- episode logic --------------------------------------------------------------------
-    def _start_block(self, rng: np.random.Generator) -> None:
-        """The feeder presents the block for the next slot of the episode."""
+    def _start_block(self, rng: np.random.Generator, held: bool = False) -> None:
+        """The feeder presents the block for the next slot of the episode (or, for the
+        ``start_held`` curriculum, the episode starts with it in the cup above its slot)."""
         self._slot = self._episode_slots[len(self._placed)]
-        self._block = self.scene.present_block(rng)
         self._slot_center, self._slot_yaw = self.layout.block_center(*self.layout.slot_of(self._slot))
+        self._block = self._block_in_cup(rng) if held else self.scene.present_block(rng)
         positions, _ = self.scene.blocks.poses()
         self._reference = positions[: self._block].copy()  # the tower before this block is handled
         self._unheld_steps = 0
+
+    def _block_in_cup(self, rng: np.random.Generator) -> int:
+        """A held block 2-6 cm above its slot, up to 2 cm off in x-y and 10 deg in yaw."""
+        top = self._slot_center + np.array([0.0, 0.0, self.layout.block.height])
+        tool = top + np.concatenate([rng.uniform(-0.02, 0.02, 2), [rng.uniform(0.02, 0.06)]])
+        block_yaw = self._slot_yaw + rng.uniform(-1.0, 1.0) * math.radians(10)
+        grasp = rng.uniform(-1.0, 1.0) * math.pi / 4  # the tool's heading relative to the block
+        q = inverse_kinematics(tuple(tool), block_yaw + grasp, spec=self.spec_arm)  # q5 folded into range
+        return self.scene.present_block_in_cup(q, block_yaw)
 
     def _read_state(self) -> None:
         scene = self.scene

@@ -112,6 +112,17 @@ class JengaScene:
         h = self.layout.block.height
         return self.blocks.spawn((xy[0], xy[1], h / 2 + 1e-5), yaw)
 
+    def present_block_in_cup(self, arm_q: np.ndarray, block_yaw: float) -> int:
+        """Start with a block already held: the arm at ``arm_q`` (reset time only) and a block
+        of heading ``block_yaw`` sealed under its cup. :return: its index"""
+        self.arm.reset(arm_q)
+        tool, _ = self.arm.tool_pose()
+        h = self.layout.block.height
+        index = self.blocks.spawn((tool[0], tool[1], tool[2] - h / 2), block_yaw)
+        self.suction.set(True)
+        self.suction.attach(index)
+        return index
+
     # -- stepping -------------------------------------------------------------------------
     def step(self, q_goal: np.ndarray, suction_on: bool) -> None:
         """One control step: new servo goal and vacuum command, then the physics steps."""
