@@ -74,7 +74,7 @@ class PhysicsConfig:
     @classmethod
     def preset(cls, name: str) -> "PhysicsConfig":
         """Named fidelity presets: ``"fast"`` (default), ``"full"`` (no freezing), ``"precise"``
-        (1/1000 s, no freezing: the tower's drift halves, at about twice the cost of ``"full"``)."""
+        (1/1000 s, no freezing: a perfect tower drifts 0.29 mm in 10 s instead of 0.75 mm)."""
         presets = {
             "fast": cls(),
             "full": cls(dynamic_layers=None, free_air_iterations=None),
