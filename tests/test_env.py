@@ -864,6 +864,10 @@ def test_start_held_curriculum():
     default = make()
     try:
         assert not any(default.reset(seed=s)[1]["block_held"] for s in range(5))
+        # Reachable on every layer, the top ones included (the arm cannot reach 6 cm above them).
+        for seed in range(36):
+            obs, info = default.reset(seed=seed, options={"start_held": True, "start_layers": seed % 18})
+            assert info["block_held"]
     finally:
         default.close()
     for bad in (-0.1, 1.5, True, "yes"):

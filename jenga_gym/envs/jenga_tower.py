@@ -339,12 +339,20 @@ class JengaTowerEnv(gym.Env):
         self._unheld_steps = 0
 
     def _block_in_cup(self, rng: np.random.Generator) -> int:
-        """A held block 2-6 cm above its slot, up to 2 cm off in x-y and 10 deg in yaw."""
+        """A held block 2-6 cm above its slot (less where the arm cannot reach so high), up to 2 cm
+        off in x-y and 10 deg in yaw."""
         top = self._slot_center + np.array([0.0, 0.0, self.layout.block.height])
         tool = top + np.concatenate([rng.uniform(-0.02, 0.02, 2), [rng.uniform(0.02, 0.06)]])
         block_yaw = self._slot_yaw + rng.uniform(-1.0, 1.0) * math.radians(10)
         grasp = rng.uniform(-1.0, 1.0) * math.pi / 4  # the tool's heading relative to the block
-        q = inverse_kinematics(tuple(tool), block_yaw + grasp, spec=self.spec_arm)  # q5 folded into range
+        while True:  # over the top layers the arm cannot reach 6 cm up: come down until it can
+            try:
+                q = inverse_kinematics(tuple(tool), block_yaw + grasp, spec=self.spec_arm)  # q5 folded
+                break
+            except UnreachableError:
+                if tool[2] <= top[2] + 0.01:
+                    raise
+                tool[2] -= 0.005
         return self.scene.present_block_in_cup(q, block_yaw)
 
     def _read_state(self) -> None:
