@@ -1,12 +1,24 @@
-"""Command-line helpers shared by ``train.py`` and ``python -m agents.evaluate``."""
+"""Helpers shared by ``train.py`` and ``python -m agents.evaluate``: command-line parsing and
+atomic file writes."""
 
 from __future__ import annotations
 
 import argparse
+import os
+from pathlib import Path
+from typing import Callable
 
 import yaml
 
-__all__ = ["parse_env_kwargs", "EnvKwargsAction"]
+__all__ = ["parse_env_kwargs", "EnvKwargsAction", "atomic_write"]
+
+
+def atomic_write(path: Path, write: Callable[[Path], object]) -> None:
+    """Call ``write`` on a temporary file in the same folder, then rename it over ``path``: a
+    reader never sees a half-written file, and an interrupted write leaves the old one."""
+    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp{path.suffix}")
+    write(tmp)
+    os.replace(tmp, path)
 
 
 def parse_env_kwargs(items: list[str] | None) -> dict:

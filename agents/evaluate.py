@@ -11,7 +11,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
@@ -22,7 +21,7 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 
-from agents.cli import EnvKwargsAction
+from agents.cli import EnvKwargsAction, atomic_write
 
 __all__ = ["EpisodeResult", "run_episode", "evaluate", "summarize", "write_outputs", "wilson_interval", "main"]
 
@@ -246,12 +245,6 @@ def print_table(summary: dict[str, dict], title: str = "") -> None:
     Console(width=200).print(table)
 
 
-def _atomic_write(path: Path, text: str) -> None:
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    tmp.write_text(text)
-    tmp.replace(path)
-
-
 def write_outputs(summary: dict[str, dict], results: dict[str, list[EpisodeResult]], out_dir: str | Path,
                   settings: dict) -> list[Path]:
     """``results.json`` (summary, settings, every episode), ``results.md`` and ``success.png``."""
@@ -259,9 +252,9 @@ def write_outputs(summary: dict[str, dict], results: dict[str, list[EpisodeResul
     out.mkdir(parents=True, exist_ok=True)
     payload = {"settings": settings, "summary": summary,
                "episodes": {k: [asdict(e) for e in v] for k, v in results.items()}}
-    _atomic_write(out / "results.json", json.dumps(payload, indent=2))
+    atomic_write(out / "results.json", lambda tmp: tmp.write_text(json.dumps(payload, indent=2)))
     md = f"# Evaluation\n\nsettings: `{json.dumps(settings)}`\n\n{markdown_table(summary)}\n"
-    _atomic_write(out / "results.md", md)
+    atomic_write(out / "results.md", lambda tmp: tmp.write_text(md))
     png = out / "success.png"
     _bar_chart(summary, png)
     return [out / "results.json", out / "results.md", png]
@@ -286,9 +279,7 @@ def _bar_chart(summary: dict[str, dict], path: Path) -> None:
     ax.legend(loc="upper right", fontsize=8)
     ax.set_title("JengaTower-v0: the same seeds for every policy")
     fig.tight_layout()
-    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp.png")
-    fig.savefig(tmp)
-    tmp.replace(path)
+    atomic_write(path, fig.savefig)
 
 
 def record_video(policy_spec: str, path: str, env_kwargs: dict, seed: int, algo: str | None = None,

@@ -10,7 +10,6 @@ Every file is written atomically; Ctrl-C saves the model and replay buffer and e
 from __future__ import annotations
 
 import argparse
-import os
 import signal
 import sys
 import time
@@ -20,7 +19,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from agents.cli import EnvKwargsAction
+from agents.cli import EnvKwargsAction, atomic_write
 from agents.policies import ALGOS
 
 __all__ = ["main", "build_parser", "load_hyperparams", "next_run_folder", "train"]
@@ -54,19 +53,12 @@ def next_run_folder(log_folder: str | Path, algo: str, env_id: str) -> Path:
     return folder
 
 
-def _atomic(path: Path, write) -> None:
-    """Write through a temporary file in the same folder, then rename over ``path``."""
-    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp{path.suffix}")
-    write(tmp)
-    os.replace(tmp, path)
-
-
 def save_model(model, path: Path, with_buffer: bool = True) -> None:
     """The model (``path``, a .zip) and, for off-policy algorithms, its replay buffer beside it."""
-    _atomic(path, lambda tmp: model.save(tmp))
+    atomic_write(path, lambda tmp: model.save(tmp))
     if with_buffer and getattr(model, "replay_buffer", None) is not None:
         buffer = path.with_name(path.stem + "_replay_buffer.pkl")
-        _atomic(buffer, lambda tmp: model.save_replay_buffer(tmp))
+        atomic_write(buffer, lambda tmp: model.save_replay_buffer(tmp))
 
 
 def _algo_kwargs(hp: dict[str, Any], n_actions: int) -> dict[str, Any]:
@@ -150,7 +142,7 @@ class _Callbacks:
                 mean = float(np.mean(rate))
                 self.logger.record("eval/success_rate", mean)
                 print(f"[eval] {self.num_timesteps} steps: success {mean:.0%} over {eval_episodes} episodes", flush=True)
-                _atomic(run / "evaluations.npz", lambda tmp: np.savez(
+                atomic_write(run / "evaluations.npz", lambda tmp: np.savez(
                     open(tmp, "wb"), timesteps=np.array(self.timesteps), successes=np.array(self.success)))
                 if mean > self.best:
                     self.best = mean
@@ -176,7 +168,7 @@ class _Callbacks:
 
 
 def _write_state(run: Path, timesteps: int) -> None:
-    _atomic(run / "progress.yml", lambda tmp: tmp.write_text(yaml.safe_dump({"num_timesteps": int(timesteps)})))
+    atomic_write(run / "progress.yml", lambda tmp: tmp.write_text(yaml.safe_dump({"num_timesteps": int(timesteps)})))
 
 
 def train(args: argparse.Namespace) -> Path:
@@ -213,7 +205,7 @@ def train(args: argparse.Namespace) -> Path:
                   "n_timesteps": n_timesteps, "n_envs": n_envs, "seed": seed, "demos": args.demos,
                   "pretrain_epochs": pretrain_epochs, "eval_episodes": eval_episodes,
                   "command": " ".join(sys.argv)}
-        _atomic(run / "config.yml", lambda tmp: tmp.write_text(yaml.safe_dump(config, sort_keys=False)))
+        atomic_write(run / "config.yml", lambda tmp: tmp.write_text(yaml.safe_dump(config, sort_keys=False)))
     # One torch thread: two threads collapse to a quarter of the rate when anything else runs.
     algo_cls = _algos()[args.algo]
     torch.set_num_threads(int(hp.get("torch_threads", 1)))
@@ -255,7 +247,7 @@ def train(args: argparse.Namespace) -> Path:
     save_model(model, model_path)
     _write_state(run, model.num_timesteps)
     wall = time.perf_counter() - start
-    _atomic(run / "timing.yml", lambda tmp: tmp.write_text(yaml.safe_dump(
+    atomic_write(run / "timing.yml", lambda tmp: tmp.write_text(yaml.safe_dump(
         {"num_timesteps": int(model.num_timesteps), "wall_seconds_this_session": round(wall, 1),
          "steps_per_second": round(max(model.num_timesteps - (n_timesteps - remaining), 0) / max(wall, 1e-9), 1)})))
     print(f"saved {model_path} ({model.num_timesteps} steps, {wall:.0f} s)", flush=True)
@@ -297,7 +289,7 @@ def _learning_curve(run: Path) -> None:
 
     data = np.load(run / "evaluations.npz")
     fig = plot_learning_curve({run.parent.name.upper(): (data["timesteps"], data["successes"])})
-    _atomic(run / "learning_curve.png", lambda tmp: fig.savefig(tmp, dpi=100))
+    atomic_write(run / "learning_curve.png", lambda tmp: fig.savefig(tmp, dpi=100))
 
 
 def _final_comparison(run: Path, model_path: Path, args: argparse.Namespace, env_kwargs: dict) -> None:

@@ -12,7 +12,7 @@ from gymnasium import spaces
 from jenga_gym.kinematics import ArmSpec, UnreachableError, forward_kinematics, inverse_kinematics
 from jenga_gym.sim.config import PhysicsConfig
 from jenga_gym.sim.scene import FeederConfig, JengaScene
-from jenga_gym.success import CRITERIA, block_yaw, goal_errors, yaw_error
+from jenga_gym.success import CRITERIA, block_yaw, goal_errors, placement_errors
 from jenga_gym.tower import TowerLayout
 
 __all__ = ["JengaTowerEnv", "OBSERVATION_LAYOUT", "ACTION_SCALES"]
@@ -332,7 +332,8 @@ class JengaTowerEnv(gym.Env):
         """The feeder presents the block for the next slot of the episode (or, for the
         ``start_held`` curriculum, the episode starts with it in the cup above its slot)."""
         self._slot = self._episode_slots[len(self._placed)]
-        self._slot_center, self._slot_yaw = self.layout.block_center(*self.layout.slot_of(self._slot))
+        self._slot_center = self._slot_centres[self._slot]
+        self._slot_yaw = self.layout.layer_yaw(self._slot // self.layout.blocks_per_layer)
         self._block = self._block_in_cup(rng) if held else self.scene.present_block(rng)
         positions, _ = self.scene.blocks.poses()
         self._reference = positions[: self._block].copy()  # the tower before this block is handled
@@ -369,10 +370,8 @@ class JengaTowerEnv(gym.Env):
     def _judge(self) -> dict[str, Any]:
         """Placement of the current block and the state of the tower, per the success definition."""
         c = self.criteria
-        pos, quat = self._positions[self._block], self._quats[self._block]
-        d = pos - self._slot_center
-        xy, z = float(np.hypot(d[0], d[1])), float(d[2])
-        yaw = float(yaw_error(block_yaw(quat), self._slot_yaw))
+        pos = self._positions[self._block]
+        xy, z, yaw = placement_errors(pos, self._quats[self._block], self._slot_center, self._slot_yaw)
         moved = np.linalg.norm(self._positions[: self._block] - self._reference, axis=1)
         disturbance = float(moved.max()) if moved.size else 0.0
         slots = list(self._slot_block)
