@@ -25,6 +25,8 @@ observations/observation         (T+1, 73)   float32  o_0 (from reset) .. o_T
 observations/achieved_goal       (T+1, 6)    float32  the block's (x, y, z, cos 2yaw, sin 2yaw, settled)
 observations/desired_goal        (T+1, 6)    float32  its slot's (settled 1)
 actions                          (T, A)      float32  a_t as executed (clipped to [-1, 1])
+infos/expert_action              (T+1, A)    float32  only with ``noise``: row t+1 is the expert's action
+                                                      at o_t, which a_t perturbs; row 0 is NaN
 rewards                          (T,)        float64  r_t returned by step t
 terminations, truncations        (T,)        bool     of step t (a kept episode ends terminated)
 infos/<key>                      (T+1,)      see      the reset's info, then each step's
@@ -37,6 +39,16 @@ episode attributes               -           -        seed, options/start_layers
 ``reach_distance``, ``disturbance``, ``tower_drift``, ``sim_time`` (float64). The reward of step t
 equals ``env.compute_reward(achieved_goal[t+1], desired_goal[t+1], info[t+1])``; the sparse
 reward reads only the goals (the dense one also ``reach_distance``).
+
+**Noise (DART)**: with ``--noise S`` the recording injects noise into the executed actions, as
+in DART (Laskey et al., 2017, "DART: Noise Injection for Robust Imitation Learning"): each episode
+draws a noise level uniform in [0, S], every executed motion component gets Gaussian noise of that
+standard deviation (in action units), and the suction command flips with probability
+``--suction-flip`` per step; the expert's own action is stored beside it as the label. The states
+then cover the expert's recoveries from the small errors a cloned policy makes, which plain
+demonstrations never show: cloning noisy demonstrations took the single-block success from about
+30% to over 90% (README). Keep failed noisy episodes too (``--all``): their states are labelled
+all the same.
 
 **Loading**: :func:`load_demos` returns Minari ``EpisodeData`` objects, :func:`to_transitions`
 flattens them into arrays, :func:`fill_replay_buffer` adds them to an SB3 off-policy model's
@@ -54,6 +66,7 @@ from __future__ import annotations
 
 import argparse
 import inspect
+import math
 import os
 import re
 import shutil
@@ -71,8 +84,8 @@ from agents.cli import EnvKwargsAction
 from agents.evaluate import episode_options, run_episode
 
 __all__ = [
-    "INFO_KEYS", "Recording", "record_demos", "open_dataset", "load_demos", "to_transitions",
-    "fill_replay_buffer", "pretrain_policy", "main",
+    "INFO_KEYS", "NoisyPolicy", "Recording", "record_demos", "open_dataset", "load_demos", "to_transitions",
+    "fill_replay_buffer", "pretrain_policy", "BehaviourCloning", "clone_actions", "demo_labels", "main",
 ]
 
 DEFAULT_OUTPUT = "out/demos"
@@ -208,13 +221,52 @@ def _write_dataset(path_or_id, root, overwrite: bool, buffers: list, env: gym.En
 
 
 # -- recording -----------------------------------------------------------------------------------
+class NoisyPolicy:
+    """A policy whose executed actions are perturbed, keeping its own action as the label (DART).
+
+    :param policy: the labelling policy (SB3's ``predict``), normally the scripted expert
+    :param noise: largest per-episode standard deviation of the Gaussian noise on the motion
+        components (action units, before clipping to [-1, 1])
+    :param suction_flip: probability per step of inverting the suction command (the last component)
+    """
+
+    def __init__(self, policy, noise: float, suction_flip: float = 0.0):
+        if not (np.isfinite(noise) and noise >= 0.0):
+            raise ValueError(f"noise must be a finite number >= 0, got {noise!r}")
+        if not 0.0 <= suction_flip <= 1.0:
+            raise ValueError(f"suction_flip must be a probability in [0, 1], got {suction_flip!r}")
+        self.policy, self.noise, self.suction_flip = policy, float(noise), float(suction_flip)
+        self.label: np.ndarray | None = None
+        self.seed(0)
+
+    def seed(self, seed: int) -> None:
+        """Start an episode: a fresh noise stream and noise level from ``seed``."""
+        self._rng = np.random.default_rng(seed)
+        self.level = self.noise * self._rng.uniform()
+
+    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
+        label, state = self.policy.predict(observation, state, episode_start, deterministic)
+        self.label = np.asarray(label, dtype=np.float32)
+        action = self.label.copy()
+        action[..., :-1] = np.clip(action[..., :-1] + self._rng.normal(0.0, self.level, action[..., :-1].shape), -1, 1)
+        if self._rng.uniform() < self.suction_flip:
+            action[..., -1] = -action[..., -1]
+        return action, state
+
+
 class _Recorder(gym.Wrapper):
-    """Keeps the observations, executed actions, rewards, flags and infos of the current episode."""
+    """Keeps the observations, executed actions, rewards, flags and infos of the current episode,
+    and the labels of a :class:`NoisyPolicy` when given one."""
+
+    def __init__(self, env: gym.Env, labels: NoisyPolicy | None = None):
+        super().__init__(env)
+        self.labels = labels
 
     def reset(self, **kwargs):
         obs, info = self.env.reset(**kwargs)
         self.observations, self.infos = [obs], [info]
         self.actions, self.rewards, self.terminations, self.truncations = [], [], [], []
+        self.expert_actions = [np.full(self.action_space.shape, np.nan, dtype=np.float32)]
         return obs, info
 
     def step(self, action):
@@ -223,6 +275,8 @@ class _Recorder(gym.Wrapper):
         obs, reward, terminated, truncated, info = self.env.step(action)
         self.observations.append(obs)
         self.actions.append(executed)
+        if self.labels is not None:
+            self.expert_actions.append(self.labels.label)
         self.rewards.append(reward)
         self.terminations.append(terminated)
         self.truncations.append(truncated)
@@ -239,6 +293,9 @@ class _Recorder(gym.Wrapper):
             return value
 
         keys = self.observations[0].keys()
+        infos = {k: np.asarray([info_value(i, k) for i in self.infos], dtype=dtype) for k, dtype in INFO_KEYS.items()}
+        if self.labels is not None:
+            infos["expert_action"] = np.stack(self.expert_actions)
         return EpisodeBuffer(
             id=episode_id, seed=seed, options=options,
             observations={k: np.stack([o[k] for o in self.observations]) for k in keys},
@@ -246,14 +303,15 @@ class _Recorder(gym.Wrapper):
             rewards=np.asarray(self.rewards, dtype=np.float64),
             terminations=np.asarray(self.terminations, dtype=bool),
             truncations=np.asarray(self.truncations, dtype=bool),
-            infos={k: np.asarray([info_value(i, k) for i in self.infos], dtype=dtype) for k, dtype in INFO_KEYS.items()},
+            infos=infos,
         )
 
 
 def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0, action_mode: str | None = None,
                  only_success: bool = True, path_or_id: str | os.PathLike = DEFAULT_OUTPUT, progress: bool = True, *,
                  root: str | os.PathLike | None = None, max_attempts: int | None = None, overwrite: bool = False,
-                 policy=None, env_id: str = "JengaTower-v0") -> Recording:
+                 policy=None, env_id: str = "JengaTower-v0", noise: float = 0.0,
+                 suction_flip: float = 0.0) -> Recording:
     """Record ``n_episodes`` episodes of the scripted expert (or ``policy``) as a Minari dataset.
 
     :param env_kwargs: keyword arguments of the environment (as ``--env-kwargs``)
@@ -271,6 +329,9 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
         ``n_episodes`` kept by then gives a warning and writes what was kept
     :param overwrite: replace an existing dataset at the destination
     :param policy: an object with SB3's ``predict(obs, deterministic=True)``; default the expert
+    :param noise: DART noise (module docstring): the largest per-episode standard deviation of the
+        Gaussian noise added to the executed motion components; 0 records the policy as it acts
+    :param suction_flip: with ``noise``, the probability per step of inverting the suction command
     :return: what was written
     """
     from tqdm import tqdm
@@ -290,14 +351,19 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
         raise ValueError(f"max_attempts ({max_attempts}) must be >= n_episodes ({n_episodes})")
     _check_destination(path_or_id, root, overwrite)
 
-    env = _Recorder(gym.make(env_id, **env_kwargs))
-    policy = policy if policy is not None else ScriptedExpert.for_env(env)
+    base = gym.make(env_id, **env_kwargs)
+    policy = policy if policy is not None else ScriptedExpert.for_env(base)
+    noisy = NoisyPolicy(policy, noise, suction_flip) if noise > 0 or suction_flip > 0 else None
+    env = _Recorder(base, noisy)
+    acting = noisy or policy
     buffers, seeds, attempts, successes = [], [], 0, 0
     bar = tqdm(total=n_episodes, desc="demos", unit="ep", disable=not progress, file=sys.stderr)
     try:
         while len(buffers) < n_episodes and attempts < attempts_cap:
             options = episode_options(env, env_kwargs, attempts)
-            result = run_episode(policy, env, seed + attempts, options)
+            if noisy is not None:
+                noisy.seed(seed + attempts)
+            result = run_episode(acting, env, seed + attempts, options)
             attempts += 1
             successes += result.success
             if result.success or not only_success:
@@ -314,6 +380,8 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
             warnings.warn(f"only {len(buffers)} of {n_episodes} episodes succeeded in {attempts} attempts; "
                           f"writing those", RuntimeWarning, stacklevel=2)
         name = type(policy).__name__
+        if noisy is not None:
+            name += f" with DART noise {noise} (suction flip {suction_flip})"
         description = (f"{env_id} demonstrations by {name}: {len(buffers)} "
                        f"{'successful ' if only_success else ''}episodes of {attempts} attempted "
                        f"(seeds {seed}..{seed + attempts - 1}, {successes} successful); env kwargs {env_kwargs}")
@@ -410,7 +478,7 @@ def fill_replay_buffer(model, demos, root: str | os.PathLike | None = None) -> i
                       f"the first ones are overwritten", RuntimeWarning, stacklevel=2)
     for ep in episodes:
         steps = len(ep)
-        infos = {k: np.asarray(v) for k, v in ep.infos.items()}
+        infos = {k: np.asarray(v) for k, v in ep.infos.items() if np.ndim(v) == 1}  # scalars per step, not labels
         for t in range(steps):
             last = t == steps - 1
             terminated = bool(ep.terminations[t])
@@ -437,66 +505,125 @@ def _check_shapes(observations: dict, actions: np.ndarray, obs_shapes: dict[str,
                          f"the model's {obs_shapes} and ({action_dim},) (another action mode?)")
 
 
+def demo_labels(data: dict[str, Any]) -> np.ndarray:
+    """The actions to imitate in :func:`to_transitions` output: the expert's labels of a noisy
+    (DART) recording, else the executed actions."""
+    labels = data["info"].get("expert_action")
+    return data["action"] if labels is None else np.asarray(labels, dtype=np.float32)
+
+
 def pretrain_policy(model, demos, epochs: int = 10, batch_size: int = 256, learning_rate: float = 1e-3,
-                    normalizer=None, seed: int = 0, root: str | os.PathLike | None = None) -> list[float]:
-    """Behaviour cloning: fit the actor's deterministic action to the demonstrated ones (MSE).
+                    normalizer=None, seed: int = 0, root: str | os.PathLike | None = None,
+                    exploration_std: float | None = 0.1) -> list[float]:
+    """Behaviour cloning: fit the actor's deterministic action to the demonstrated ones (MSE),
+    the expert's labels where the recording has them (:func:`demo_labels`).
 
     For SB3's SAC, TD3, DDPG and sb3-contrib's TQC (``model.policy.actor``), with a fresh Adam
     optimiser so the model's own optimiser state is untouched; TD3/DDPG's target actor is synced.
 
     :param demos: episodes from :func:`load_demos`, or a dataset's path or id
     :param normalizer: a ``VecNormalize`` whose ``normalize_obs`` to apply, if training uses one
+    :param exploration_std: see :func:`clone_actions`
     :return: mean loss of each epoch
     """
     data = to_transitions(_episodes(demos, root))
     obs = data["observation"]
     if normalizer is not None:
         obs = normalizer.normalize_obs(obs)
-    return clone_actions(model, obs, data["action"], epochs, batch_size, learning_rate, seed)
+    return clone_actions(model, obs, demo_labels(data), epochs, batch_size, learning_rate, seed, exploration_std)
+
+
+class BehaviourCloning:
+    """The behaviour-cloning loss of an off-policy SB3 actor on (observation, action) pairs.
+
+    MSE between the actor's deterministic action and the demonstrated one; for SAC and TQC also
+    ``0.1 (log_std - log(exploration_std))^2``, so that the cloned policy explores close to what
+    it learned once RL takes over (an untrained SAC actor's standard deviation is about 1, noise
+    enough to undo every placement).
+
+    :param model: SAC, TD3, DDPG or TQC
+    :param observations: dict of (N, ...) arrays, as the model's observation space
+    :param actions: (N, A) demonstrated actions
+    :param exploration_std: see above; None leaves the standard deviation alone
+    """
+
+    def __init__(self, model, observations: dict[str, np.ndarray], actions: np.ndarray,
+                 exploration_std: float | None = 0.1):
+        policy = model.policy
+        self.actor = getattr(policy, "actor", None)
+        if self.actor is None:
+            raise TypeError(f"behaviour cloning needs an off-policy actor (SAC, TD3, DDPG, TQC), not {type(model).__name__}")
+        _check_shapes(observations, actions, {k: tuple(s.shape) for k, s in policy.observation_space.spaces.items()},
+                      int(np.prod(policy.action_space.shape)))
+        self.policy, self.observations = policy, observations
+        target = np.asarray(actions, dtype=np.float32)
+        self.targets = policy.scale_action(target).astype(np.float32) if policy.squash_output else target
+        self.stochastic = hasattr(self.actor, "get_action_dist_params") and exploration_std is not None
+        if self.stochastic and not exploration_std > 0:
+            raise ValueError(f"exploration_std must be > 0 or None, got {exploration_std!r}")
+        self.log_std_target = math.log(exploration_std) if self.stochastic else None
+        self._deterministic = ({"deterministic": True}
+                               if "deterministic" in inspect.signature(self.actor.forward).parameters else {})
+
+    def __len__(self) -> int:
+        return len(self.targets)
+
+    def loss(self, idx: np.ndarray):
+        """(total loss, action MSE) on the pairs ``idx``, as torch scalars with gradients."""
+        import torch as th
+        import torch.nn.functional as F
+
+        obs_t, _ = self.policy.obs_to_tensor({k: v[idx] for k, v in self.observations.items()})
+        target = th.as_tensor(self.targets[idx], device=self.policy.device)
+        if not self.stochastic:
+            action_loss = F.mse_loss(self.actor(obs_t, **self._deterministic), target)
+            return action_loss, action_loss
+        mean, log_std, _ = self.actor.get_action_dist_params(obs_t)
+        action_loss = F.mse_loss(th.tanh(mean), target)
+        return action_loss + 0.1 * F.mse_loss(log_std, th.full_like(log_std, self.log_std_target)), action_loss
+
+    def step(self, optimizer, idx: np.ndarray) -> float:
+        """One gradient step of ``optimizer`` on the pairs ``idx``; :return: their action MSE"""
+        loss, action_loss = self.loss(idx)
+        optimizer.zero_grad()
+        loss.backward()
+        optimizer.step()
+        return float(action_loss.item())
 
 
 def clone_actions(model, observations: dict[str, np.ndarray], actions: np.ndarray, epochs: int = 10,
-                  batch_size: int = 256, learning_rate: float = 1e-3, seed: int = 0) -> list[float]:
-    """Fit the actor of an off-policy SB3 model to (observation, action) pairs (MSE on the
-    deterministic action); used by :func:`pretrain_policy` and by DAgger.
+                  batch_size: int = 256, learning_rate: float = 1e-3, seed: int = 0,
+                  exploration_std: float | None = 0.1) -> list[float]:
+    """Fit the actor of an off-policy SB3 model to (observation, action) pairs
+    (:class:`BehaviourCloning`), with a fresh Adam optimiser.
 
-    :return: mean loss of each epoch
+    The learning rate steps down to 1/3 after half the epochs and to 1/10 after three quarters:
+    the last millimetres of a placement are small differences of action that a large step keeps
+    jumping over.
+
+    :return: mean action MSE of each epoch
     """
     import torch as th
-    import torch.nn.functional as F
 
-    policy = model.policy
-    actor = getattr(policy, "actor", None)
-    if actor is None:
-        raise TypeError(f"behaviour cloning needs an off-policy actor (SAC, TD3, DDPG, TQC), not {type(model).__name__}")
-    _check_shapes(observations, actions, {k: tuple(s.shape) for k, s in policy.observation_space.spaces.items()},
-                  int(np.prod(policy.action_space.shape)))
-    target_np = np.asarray(actions, dtype=np.float32)
-    if policy.squash_output:
-        target_np = policy.scale_action(target_np).astype(np.float32)  # the actor's tanh range
-    kwargs = {"deterministic": True} if "deterministic" in inspect.signature(actor.forward).parameters else {}
-    optimizer = th.optim.Adam(actor.parameters(), lr=learning_rate)
+    cloning = BehaviourCloning(model, observations, actions, exploration_std)
+    optimizer = th.optim.Adam(cloning.actor.parameters(), lr=learning_rate)
     rng = np.random.default_rng(seed)
-    n = len(target_np)
+    n = len(cloning)
     losses = []
-    policy.set_training_mode(True)
+    model.policy.set_training_mode(True)
     try:
-        for _ in range(epochs):
+        for epoch in range(epochs):
+            for group in optimizer.param_groups:
+                group["lr"] = learning_rate * (1.0 if epoch < epochs // 2 else 1 / 3 if epoch < 3 * epochs // 4 else 0.1)
             order, total = rng.permutation(n), 0.0
             for start in range(0, n, batch_size):
                 idx = order[start:start + batch_size]
-                obs_t, _ = policy.obs_to_tensor({k: v[idx] for k, v in observations.items()})
-                target = th.as_tensor(target_np[idx], device=policy.device)
-                loss = F.mse_loss(actor(obs_t, **kwargs), target)
-                optimizer.zero_grad()
-                loss.backward()
-                optimizer.step()
-                total += loss.item() * len(idx)
+                total += cloning.step(optimizer, idx) * len(idx)
             losses.append(total / n)
     finally:
-        policy.set_training_mode(False)
+        model.policy.set_training_mode(False)
     if getattr(model, "actor_target", None) is not None:
-        model.actor_target.load_state_dict(actor.state_dict())
+        model.actor_target.load_state_dict(cloning.actor.state_dict())
     return losses
 
 
@@ -514,6 +641,10 @@ def build_parser() -> argparse.ArgumentParser:
                         help="action mode (default: the env kwargs', else cartesian)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the first episode (default 0)")
     parser.add_argument("--all", action="store_true", help="keep failed episodes too")
+    parser.add_argument("--noise", type=float, default=0.0,
+                        help="DART: largest per-episode std of the noise on executed motion actions (default 0)")
+    parser.add_argument("--suction-flip", type=float, default=0.0,
+                        help="DART: probability per step of inverting the executed suction command (default 0)")
     parser.add_argument("--max-attempts", type=int, help="episodes to try at most (default max(2 N, N + 20))")
     parser.add_argument("--overwrite", action="store_true", help="replace an existing dataset")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -530,7 +661,8 @@ def main(argv: list[str] | None = None) -> Recording:
     try:
         rec = record_demos(args.episodes, args.env_kwargs, args.seed, args.action_mode, only_success=not args.all,
                            path_or_id=args.output, progress=not args.no_progress, root=args.root,
-                           max_attempts=args.max_attempts, overwrite=args.overwrite)
+                           max_attempts=args.max_attempts, overwrite=args.overwrite, noise=args.noise,
+                           suction_flip=args.suction_flip)
     except (ValueError, FileExistsError, RuntimeError) as exc:
         parser.exit(2, f"error: {exc}\n")
     kept = "successful episodes" if not args.all else "episodes"

@@ -21,7 +21,11 @@ __all__ = ["ScriptedExpert"]
 _H = 0.015  # block height (m)
 _APPROACH = 0.04  # m above a block's top before going down to it
 _CLEARANCE = 0.03  # m between the held block and the tower's top while carrying
-_RELEASE_HEIGHT = 0.0012  # m: the block's bottom above its support when let go
+_RELEASE_HEIGHT = 0.0012  # m: the block's bottom above its support where the descent aims
+# Let go once the block is within this band of heights above its slot (m) and this close in x-y:
+# wide enough that a cloned policy, whose height control is good to a millimetre, still meets it.
+_RELEASE_BAND = (-0.0005, 0.0025)
+_RELEASE_XY = 0.002
 _SLOW = 0.004  # m per step in the last centimetres of a descent
 _TOWER_RADIUS = 0.09  # m around the target slot inside which the tool keeps above the tower
 _Q5_LIMIT = math.pi / 2
@@ -169,7 +173,7 @@ class ScriptedExpert:
                 return np.array([tool[0], tool[1], lift_z]), place_yaw, True, fast
             return np.array([place[0], place[1], max(carry_z, place[2])]), place_yaw, True, fast
         miss = slot - block
-        if abs(miss[2] + _RELEASE_HEIGHT) < 0.0006 and math.hypot(miss[0], miss[1]) < 0.0015:
+        if _RELEASE_BAND[0] < -miss[2] < _RELEASE_BAND[1] and math.hypot(miss[0], miss[1]) < _RELEASE_XY:
             return place, place_yaw, False, _SLOW  # let go
         step = fast if tool[2] > place[2] + 0.02 else _SLOW
         return place, place_yaw, True, step

@@ -28,7 +28,8 @@ REPO = Path(__file__).resolve().parent.parent
 HYPERPARAMS_DIR = REPO / "hyperparams"
 OFF_POLICY = ("sac", "td3", "ddpg", "tqc")
 # Keys of a hyperparameter entry that are not arguments of the algorithm.
-_OWN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "demos", "pretrain_epochs", "torch_threads", "eval_episodes")
+_OWN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "demos", "pretrain_epochs", "torch_threads", "eval_episodes",
+             "hold_actor_steps", "bc_steps")
 
 
 def load_hyperparams(algo: str, env_id: str, path: str | Path | None = None) -> dict[str, Any]:
@@ -61,7 +62,7 @@ def save_model(model, path: Path, with_buffer: bool = True) -> None:
         atomic_write(buffer, lambda tmp: model.save_replay_buffer(tmp))
 
 
-def _algo_kwargs(hp: dict[str, Any], n_actions: int) -> dict[str, Any]:
+def algo_kwargs(hp: dict[str, Any], n_actions: int) -> dict[str, Any]:
     """The YAML entry as keyword arguments of the algorithm, its names turned into SB3 objects."""
     from stable_baselines3 import HerReplayBuffer
     from stable_baselines3.common.noise import NormalActionNoise
@@ -69,10 +70,25 @@ def _algo_kwargs(hp: dict[str, Any], n_actions: int) -> dict[str, Any]:
     kwargs = {k: v for k, v in hp.items() if k not in _OWN_KEYS}
     if kwargs.get("replay_buffer_class") == "HerReplayBuffer":
         kwargs["replay_buffer_class"] = HerReplayBuffer
+    policy_kwargs = dict(kwargs.get("policy_kwargs") or {})
+    if isinstance(policy_kwargs.get("features_extractor_class"), str):
+        policy_kwargs["features_extractor_class"] = _import_object(policy_kwargs["features_extractor_class"])
+        kwargs["policy_kwargs"] = policy_kwargs
     noise = kwargs.pop("noise_std", None)
     if noise is not None:
         kwargs["action_noise"] = NormalActionNoise(np.zeros(n_actions), float(noise) * np.ones(n_actions))
     return kwargs
+
+
+def _import_object(dotted: str):
+    """``"package.module.Name"`` as the object it names (a YAML file names classes as strings)."""
+    import importlib
+
+    module, _, name = dotted.rpartition(".")
+    try:
+        return getattr(importlib.import_module(module), name)
+    except (ImportError, AttributeError, ValueError):
+        raise ValueError(f"cannot import {dotted!r}: give it as package.module.Name") from None
 
 
 def _make_registered(env_id: str, **env_kwargs):
@@ -144,7 +160,7 @@ class _Callbacks:
                 print(f"[eval] {self.num_timesteps} steps: success {mean:.0%} over {eval_episodes} episodes", flush=True)
                 atomic_write(run / "evaluations.npz", lambda tmp: np.savez(
                     open(tmp, "wb"), timesteps=np.array(self.timesteps), successes=np.array(self.success)))
-                if mean > self.best:
+                if mean >= self.best:  # ties go to the later, longer-trained model
                     self.best = mean
                     save_model(self.model, run / "best_model.zip", with_buffer=False)
                 return mean
@@ -202,7 +218,7 @@ def train(args: argparse.Namespace) -> Path:
         seed = args.seed
         run = next_run_folder(args.log_folder, args.algo, args.env)
         config = {"algo": args.algo, "env": args.env, "env_kwargs": env_kwargs, "hyperparams": hp,
-                  "n_timesteps": n_timesteps, "n_envs": n_envs, "seed": seed, "demos": args.demos,
+                  "n_timesteps": n_timesteps, "n_envs": n_envs, "seed": seed, "demos": args.demos or hp.get("demos"),
                   "pretrain_epochs": pretrain_epochs, "eval_episodes": eval_episodes,
                   "command": " ".join(sys.argv)}
         atomic_write(run / "config.yml", lambda tmp: tmp.write_text(yaml.safe_dump(config, sort_keys=False)))
@@ -221,15 +237,30 @@ def train(args: argparse.Namespace) -> Path:
             model.load_replay_buffer(str(buffer))
         print(f"resuming {run} at {model.num_timesteps} steps", flush=True)
     else:
-        algo_hp = _algo_kwargs(hp, env.action_space.shape[0])
+        algo_hp = algo_kwargs(hp, env.action_space.shape[0])
         policy = algo_hp.pop("policy", "MultiInputPolicy")
         model = algo_cls(policy, env, seed=seed, device="cpu", verbose=0, tensorboard_log=str(run / "tb"), **algo_hp)
-        demos = args.demos or hp.get("demos")
-        if demos:
+    demos_spec = config.get("demos")
+    anchored = bool(hp.get("hold_actor_steps") or hp.get("bc_steps"))
+    if anchored and not demos_spec:
+        raise ValueError("hold_actor_steps and bc_steps need demonstrations: give --demos or a demos entry in the YAML")
+    callbacks = []
+    if demos_spec and (anchored or not args.resume):  # a resumed run needs them only for the anchor
+        demos_start = time.perf_counter()
+        demos = _demos(demos_spec, env_kwargs)
+        if not args.resume:
             _use_demos(model, demos, int(pretrain_epochs), args.algo)
+        anchor = _demo_anchor(model, demos, hp, seed, args.algo)
+        if anchor is not None:
+            callbacks.append(anchor)
+        if not args.resume:
+            atomic_write(run / "demos_timing.yml", lambda tmp: tmp.write_text(yaml.safe_dump(
+                {"wall_seconds": round(time.perf_counter() - demos_start, 1),
+                 "what": "recording (if the dataset was missing), replay-buffer seeding and cloning"})))
     evaluator, checkpoint = _Callbacks.build(run, args.env, env_kwargs, args.eval_freq,
                                              int(eval_episodes), args.save_freq,
                                              n_envs, seed)
+    callbacks += [evaluator, checkpoint]
     remaining = n_timesteps - model.num_timesteps
     start = time.perf_counter()
     interrupted = False
@@ -237,7 +268,7 @@ def train(args: argparse.Namespace) -> Path:
     signal.signal(signal.SIGTERM, signal.default_int_handler)  # a kill saves like Ctrl-C
     try:
         if remaining > 0:
-            model.learn(remaining, callback=[evaluator, checkpoint], reset_num_timesteps=not args.resume,
+            model.learn(remaining, callback=callbacks, reset_num_timesteps=not args.resume,
                         progress_bar=not args.no_progress, tb_log_name="tb")
     except KeyboardInterrupt:
         interrupted = True
@@ -271,17 +302,49 @@ def _first(*values):
     return next(v for v in values if v is not None)
 
 
-def _use_demos(model, path: str, pretrain_epochs: int, algo: str) -> None:
-    from agents.demos import fill_replay_buffer, load_demos, pretrain_policy
+def _demos(spec: str | dict, env_kwargs: dict) -> list:
+    """The demonstration episodes of ``spec``: a dataset path, or (from the YAML) ``{path: ...,
+    episodes: N, noise: S, suction_flip: P, seed: K}``, the dataset recorded first with those
+    settings (every episode kept, DART noise) when the path does not exist yet."""
+    from agents.demos import load_demos, record_demos
 
+    path = str(spec["path"]) if isinstance(spec, dict) else str(spec)
+    if isinstance(spec, dict) and not Path(path).exists():
+        record = {k: spec[k] for k in ("noise", "suction_flip", "seed") if k in spec}
+        print(f"recording {spec['episodes']} expert episodes into {path} ({record})", flush=True)
+        rec = record_demos(int(spec["episodes"]), env_kwargs, only_success=False, path_or_id=path, **record)
+        print(f"recorded {rec.transitions} transitions, {rec.success_rate:.0%} of the episodes successful", flush=True)
     demos = load_demos(path)
+    print(f"demonstrations: {len(demos)} episodes from {path}", flush=True)
+    return demos
+
+
+def _use_demos(model, demos: list, pretrain_epochs: int, algo: str) -> None:
+    """Seed the replay buffer with the demonstrations and behaviour-clone the actor on them."""
+    from agents.demos import fill_replay_buffer, pretrain_policy
+
     if algo in OFF_POLICY:
         added = fill_replay_buffer(model, demos)
-        print(f"replay buffer seeded with {added} demonstration transitions from {path}", flush=True)
+        print(f"replay buffer seeded with {added} demonstration transitions", flush=True)
     if pretrain_epochs > 0:
         losses = pretrain_policy(model, demos, epochs=pretrain_epochs)
-        print(f"policy pretrained on {path} for {pretrain_epochs} epochs (loss {losses[0]:.4f} -> {losses[-1]:.4f})",
-              flush=True)
+        print(f"policy pretrained for {pretrain_epochs} epochs (loss {losses[0]:.4f} -> {losses[-1]:.4f})", flush=True)
+
+
+def _demo_anchor(model, demos: list, hp: dict, seed: int, algo: str):
+    """The :class:`agents.finetune.DemoAnchor` the YAML asks for (``hold_actor_steps``,
+    ``bc_steps``), or None."""
+    hold, bc_steps = int(hp.get("hold_actor_steps", 0)), int(hp.get("bc_steps", 0))
+    if hold == 0 and bc_steps == 0:
+        return None
+    if algo not in OFF_POLICY:
+        raise ValueError(f"hold_actor_steps and bc_steps need an off-policy algorithm {OFF_POLICY}, not {algo!r}")
+    from agents.demos import BehaviourCloning, demo_labels, to_transitions
+    from agents.finetune import DemoAnchor
+
+    data = to_transitions(demos)
+    return DemoAnchor(BehaviourCloning(model, data["observation"], demo_labels(data)), hold, bc_steps,
+                      batch_size=int(hp.get("batch_size", 256)), seed=seed)
 
 
 def _learning_curve(run: Path) -> None:

@@ -1,14 +1,20 @@
+# TD3 + HER started from the scripted expert like hyperparams/sac.yml: the same noisy (DART)
+# demonstrations seed the buffer and clone the actor, then TD3 trains online with small noise.
 JengaTower-v0:
-  n_timesteps: 300000
+  n_timesteps: 20000
   env_kwargs: {action_mode: cartesian, blocks_per_episode: 1, start_layers: random, reward_type: sparse}
   policy: MultiInputPolicy
+  demos: {path: out/demos/dart_cartesian, episodes: 900, noise: 0.5, suction_flip: 0.02, seed: 100000}
+  pretrain_epochs: 40
   buffer_size: 300000
   batch_size: 256
   gamma: 0.95
   tau: 0.05
-  learning_rate: 0.001
-  learning_starts: 2000
-  noise_std: 0.2
+  learning_rate: 0.0001
+  learning_starts: 0
+  noise_std: 0.05
   replay_buffer_class: HerReplayBuffer
   replay_buffer_kwargs: {n_sampled_goal: 4, goal_selection_strategy: future}
-  policy_kwargs: {net_arch: [256, 256, 256]}
+  policy_kwargs: {net_arch: [256, 256, 256], features_extractor_class: agents.features.JengaFeatures}
+  hold_actor_steps: 5000
+  bc_steps: 1

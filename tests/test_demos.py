@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -174,3 +176,79 @@ def test_cli(tmp_path, capsys):
     assert exc.value.code == 2 and "already exists" in capsys.readouterr().err
     with pytest.raises(ValueError, match="contradicts"):
         record_demos(1, {"action_mode": "joint"}, action_mode="cartesian", path_or_id=tmp_path / "x", progress=False)
+
+
+# -- DART: noise in the executed actions, the expert's actions as labels ------------------------
+@pytest.fixture(scope="module")
+def noisy(tmp_path_factory):
+    path = tmp_path_factory.mktemp("dart") / "dart"
+    rec = record_demos(2, {"start_layers": 17}, seed=5, only_success=False, path_or_id=path, progress=False,
+                       noise=0.4, suction_flip=0.05)
+    return rec, load_demos(path)
+
+
+def test_noisy_policy_perturbs_the_executed_action_and_keeps_the_label(env):
+    from agents.demos import NoisyPolicy
+
+    obs, _ = env.reset(seed=2)
+    expert = ScriptedExpert()
+    policy = NoisyPolicy(expert, noise=0.5, suction_flip=1.0)
+    policy.seed(7)
+    assert 0.0 <= policy.level <= 0.5
+    action, _ = policy.predict(obs)
+    label = expert.predict(obs)[0]
+    np.testing.assert_array_equal(policy.label, label)
+    assert env.action_space.contains(action) and not np.allclose(action[:4], label[:4])
+    assert action[4] == -label[4]  # flipped with probability 1
+    policy.seed(7)
+    np.testing.assert_array_equal(policy.predict(obs)[0], action)  # the seed fixes the noise
+    for bad in (-0.1, float("nan")):
+        with pytest.raises(ValueError, match="noise must be a finite number >= 0"):
+            NoisyPolicy(expert, bad)
+    with pytest.raises(ValueError, match=r"suction_flip must be a probability in \[0, 1\], got 2"):
+        NoisyPolicy(expert, 0.1, 2)
+
+
+def test_noisy_recording_stores_executed_actions_and_labels(noisy, env):
+    from agents.demos import demo_labels
+
+    rec, episodes = noisy
+    assert rec.episodes == 2
+    expert = ScriptedExpert()
+    for ep in episodes:
+        labels = ep.infos["expert_action"]
+        assert labels.shape == (len(ep) + 1, 5) and np.isnan(labels[0]).all()
+        # Row t+1 is the expert's action at o_t; the executed a_t differs from it by the noise.
+        obs_t = {k: v[:-1] for k, v in ep.observations.items()}
+        np.testing.assert_allclose(expert.predict(obs_t)[0], labels[1:], atol=1e-6)
+        assert np.abs(ep.actions[:, :4] - labels[1:, :4]).max() > 0.05
+    tr = to_transitions(episodes)
+    np.testing.assert_array_equal(demo_labels(tr), np.concatenate([ep.infos["expert_action"][1:] for ep in episodes]))
+    plain = to_transitions(load_demos(Path(rec.path)))  # the same file: labels, not executed actions
+    assert not np.array_equal(demo_labels(plain), plain["action"])
+
+
+def test_noisy_demos_fill_the_buffer_with_executed_actions(noisy, env):
+    from stable_baselines3 import SAC
+
+    model = SAC("MultiInputPolicy", env, buffer_size=2000, device="cpu", seed=0)
+    n = fill_replay_buffer(model, noisy[1])
+    np.testing.assert_array_equal(model.replay_buffer.actions[:n, 0], to_transitions(noisy[1])["action"])
+
+
+def test_pretrain_on_labels_sets_a_small_exploration_std(noisy, env):
+    from stable_baselines3 import SAC
+
+    model = SAC("MultiInputPolicy", env, device="cpu", seed=0, buffer_size=10)
+    tr = to_transitions(noisy[1])
+    obs_t, _ = model.policy.obs_to_tensor(tr["observation"])
+
+    def mean_std() -> float:
+        with torch.no_grad():
+            return float(model.actor.get_action_dist_params(obs_t)[1].exp().mean())
+
+    assert mean_std() > 0.5  # an untrained SAC actor explores with std about 1
+    pretrain_policy(model, noisy[1], epochs=20, batch_size=64, learning_rate=3e-3, exploration_std=0.1)
+    assert mean_std() < 0.3
+    with pytest.raises(ValueError, match="exploration_std must be > 0 or None"):
+        pretrain_policy(model, noisy[1], epochs=1, exploration_std=0.0)

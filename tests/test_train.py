@@ -39,6 +39,9 @@ def _tiny_hyperparams(algo: str, **extra) -> dict:
     hp = yaml.safe_load((REPO / "hyperparams" / f"{algo}.yml").read_text())[ENV]
     hp["env_kwargs"] = {**hp.get("env_kwargs", {}), "steps_per_block": EPISODE_STEPS}
     hp["policy_kwargs"] = {**hp.get("policy_kwargs", {}), "net_arch": [32, 32]}
+    hp.pop("demos", None)  # the repository's entries record hundreds of expert episodes first
+    for key in ("pretrain_epochs", "hold_actor_steps", "bc_steps"):  # they need the demonstrations
+        hp.pop(key, None)
     if algo == "ppo":
         hp.update(n_steps=64, batch_size=32, n_epochs=2)
     else:
@@ -201,8 +204,9 @@ def test_demos_seed_the_buffer_and_pretrain(demos, tmp_path, yamls, capsys):
     path, rec = demos
     run = main(_args("sac", tmp_path, yamls["sac"], 200, "--demos", str(path), "--pretrain-epochs", "1"))
     out = capsys.readouterr().out
-    assert f"replay buffer seeded with {rec.transitions} demonstration transitions from {path}" in out
-    assert f"policy pretrained on {path} for 1 epochs" in out
+    assert f"demonstrations: 2 episodes from {path}" in out
+    assert f"replay buffer seeded with {rec.transitions} demonstration transitions" in out
+    assert "policy pretrained for 1 epochs" in out
     assert yaml.safe_load((run / "config.yml").read_text())["demos"] == str(path)
     assert _progress(run) == 200
     assert _buffer_size(run) == rec.transitions + 200
@@ -211,6 +215,49 @@ def test_demos_seed_the_buffer_and_pretrain(demos, tmp_path, yamls, capsys):
         load_policy(str(run / f"{ENV}.zip"), env)
     finally:
         env.close()
+
+
+def test_demos_of_the_yaml_are_recorded_when_missing(tmp_path, capsys):
+    path = tmp_path / "dart"
+    spec = {"path": str(path), "episodes": 1, "noise": 0.3, "suction_flip": 0.02, "seed": 3}
+    conf = _write_yaml(tmp_path / "sac.yml", _tiny_hyperparams("sac", demos=spec, pretrain_epochs=1))
+    main(_args("sac", tmp_path, conf, 60))
+    out = capsys.readouterr().out
+    assert f"recording 1 expert episodes into {path}" in out and "replay buffer seeded with 40" in out
+    from agents.demos import load_demos
+
+    (episode,) = load_demos(path)
+    assert episode.infos["expert_action"].shape == (41, 5)  # a DART recording: labels beside actions
+    main(_args("sac", tmp_path, conf, 60))  # the second run reuses the dataset
+    out = capsys.readouterr().out
+    assert "recording" not in out and "replay buffer seeded with 40" in out
+
+
+def test_demo_anchor_from_the_yaml(demos, tmp_path, capsys):
+    path, rec = demos
+    conf = _write_yaml(tmp_path / "sac.yml", _tiny_hyperparams("sac", hold_actor_steps=100, bc_steps=1))
+    run = main(_args("sac", tmp_path, conf, 150, "--demos", str(path), "--pretrain-epochs", "1"))
+    assert _progress(run) == 150
+    assert (run / "demos_timing.yml").exists()
+    for algo, extra, message in (("sac", [], "need demonstrations"), ("ppo", ["--demos", str(path)], "off-policy")):
+        conf = _write_yaml(tmp_path / f"{algo}_bad.yml", _tiny_hyperparams(algo, hold_actor_steps=10))
+        with pytest.raises(SystemExit) as exc:
+            main(_args(algo, tmp_path, conf, 100, *extra))
+        assert exc.value.code == 2 and message in capsys.readouterr().err
+
+
+def test_yaml_names_the_features_extractor(tmp_path, capsys):
+    from agents.features import JengaFeatures
+
+    hp = _tiny_hyperparams("sac")
+    hp["policy_kwargs"]["features_extractor_class"] = "agents.features.JengaFeatures"
+    run = main(_args("sac", tmp_path, _write_yaml(tmp_path / "ok.yml", hp), 60))
+    assert isinstance(load_model(run / f"{ENV}.zip").actor.features_extractor, JengaFeatures)
+    hp["policy_kwargs"]["features_extractor_class"] = "agents.features.NoSuchThing"
+    with pytest.raises(SystemExit) as exc:
+        main(_args("sac", tmp_path, _write_yaml(tmp_path / "bad.yml", hp), 60))
+    assert exc.value.code == 2
+    assert "cannot import 'agents.features.NoSuchThing': give it as package.module.Name" in capsys.readouterr().err
 
 
 @pytest.fixture(scope="module")
@@ -356,3 +403,21 @@ def test_bad_arguments_on_the_command_line(tmp_path):
         assert proc.returncode == 2, proc.stderr
         assert message in proc.stderr and "Traceback" not in proc.stderr
     assert not (tmp_path / "logs" / "sac").exists() or not list((tmp_path / "logs" / "sac").iterdir())
+
+
+def test_learning_curves_of_several_runs(tmp_path, capsys):
+    from agents.curves import load_curve
+    from agents.curves import main as curves
+
+    for name, rate in (("a", 0.2), ("b", 0.9)):
+        (tmp_path / name).mkdir()
+        successes = (np.random.default_rng(0).random((3, 20)) < rate).astype(float)
+        np.savez(tmp_path / name / "evaluations.npz", timesteps=np.array([0, 500, 1000]), successes=successes)
+    steps, successes = load_curve(tmp_path / "b")
+    assert steps.tolist() == [0, 500, 1000] and successes.shape == (3, 20)
+    out = curves([f"A={tmp_path / 'a'}", f"B={tmp_path / 'b'}", "--output", str(tmp_path / "c.png")])
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and "wrote" in capsys.readouterr().out
+    for bad, message in (([f"{tmp_path / 'a'}"], "expected LABEL=RUN_DIR"), ([f"X={tmp_path}"], "no evaluations.npz")):
+        with pytest.raises(SystemExit):
+            curves(bad + ["--output", str(tmp_path / "d.png")])
+        assert message in capsys.readouterr().err

@@ -1,0 +1,101 @@
+"""A fixed feature map of ``JengaTower-v0`` observations for the learned policies.
+
+Placing a block takes millimetre decisions (let go 1 mm above the support, within a few mm of
+the slot) in a workspace half a metre across. Fed raw metres, or standardised over whole
+episodes, those millimetres are a few thousandths of an input's range, and a network fits them
+poorly. This extractor gives every field a fixed physical scale and adds *fine* channels:
+the relative vectors that decide the last centimetres, squashed with ``tanh(x / scale)`` so a
+millimetre is a sizeable input near the goal while far away the channel saturates. It has no
+state to fit, so a saved model needs nothing beside its zip.
+"""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import torch as th
+from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
+
+from jenga_gym.envs.jenga_tower import OBSERVATION_LAYOUT
+
+__all__ = ["JengaFeatures", "COARSE_SCALES", "FINE_SCALES"]
+
+# Divisors that bring each observation field to about [-1, 1] over the workspace.
+COARSE_SCALES: dict[str, float] = {
+    "joint_angles": 3.0, "joint_velocities": 3.0, "joint_goal": 3.0,
+    "tool_position": 0.3, "tool_yaw_cos_sin": 1.0,
+    "target_tool_position": 0.3, "target_tool_yaw_cos_sin": 1.0,
+    "suction_on_held": 1.0,
+    "block_position": 0.3, "block_yaw_cos_sin_2": 1.0, "block_up_z": 1.0, "block_velocity": 0.3,
+    "block_minus_tool": 0.3, "block_yaw_in_tool_cos_sin_2": 1.0,
+    "slot_position": 0.3, "slot_yaw_cos_sin_2": 1.0, "slot_minus_block": 0.3,
+    "tower_top": 0.01,  # offsets of the blocks from their slots; the filled flags stay 0/1
+}
+# Fine channels: (name, scale (m)) of tanh(vector / scale).
+FINE_SCALES: tuple[tuple[str, float], ...] = (
+    ("slot_minus_block", 0.01),
+    ("slot_minus_block", 0.002),
+    ("block_minus_tool", 0.01),
+    ("tool_lag", 0.01),  # commanded minus measured tool position
+    ("goal_minus_achieved", 0.01),
+    ("goal_minus_achieved", 0.002),
+)
+
+
+def _slices() -> dict[str, slice]:
+    out, start = {}, 0
+    for name, size in OBSERVATION_LAYOUT:
+        out[name] = slice(start, start + size)
+        start += size
+    return out
+
+
+class JengaFeatures(BaseFeaturesExtractor):
+    """Scaled observation, scaled goals, fine relative vectors and heading errors.
+
+    Heading errors are sines of doubled angle differences (the block is half-turn symmetric),
+    so they are small and signed near alignment.
+
+    :param observation_space: the environment's ``Dict`` observation space
+    """
+
+    def __init__(self, observation_space: gym.spaces.Dict):
+        self._slices = _slices()
+        n_obs = sum(size for _, size in OBSERVATION_LAYOUT)
+        if observation_space["observation"].shape != (n_obs,):
+            raise ValueError(f"JengaFeatures needs a JengaTower-v0 observation of size {n_obs}, "
+                             f"got {observation_space['observation'].shape}")
+        n_goal = observation_space["desired_goal"].shape[0]
+        super().__init__(observation_space, features_dim=n_obs + 2 * n_goal + 3 * len(FINE_SCALES) + 3)
+        scale = th.ones(n_obs)
+        for name, _ in OBSERVATION_LAYOUT:
+            scale[self._slices[name]] = COARSE_SCALES[name]
+        scale[self._slices["tower_top"].start::4] = 1.0  # the slots' filled flags
+        self.register_buffer("obs_scale", scale)
+        goal_scale = th.tensor([0.3, 0.3, 0.3] + [1.0] * (n_goal - 3))
+        self.register_buffer("goal_scale", goal_scale)
+
+    def _field(self, obs: th.Tensor, name: str) -> th.Tensor:
+        return obs[..., self._slices[name]]
+
+    def forward(self, observations: dict[str, th.Tensor]) -> th.Tensor:
+        obs = observations["observation"]
+        achieved, desired = observations["achieved_goal"], observations["desired_goal"]
+        f = self._field
+        vectors = {
+            "slot_minus_block": f(obs, "slot_minus_block"),
+            "block_minus_tool": f(obs, "block_minus_tool"),
+            "tool_lag": f(obs, "target_tool_position") - f(obs, "tool_position"),
+            "goal_minus_achieved": desired[..., :3] - achieved[..., :3],
+        }
+        fine = [th.tanh(vectors[name] / scale) for name, scale in FINE_SCALES]
+
+        def sin_diff(a: th.Tensor, b: th.Tensor) -> th.Tensor:  # sin(angle_a - angle_b) from (cos, sin)
+            return a[..., 1:2] * b[..., 0:1] - a[..., 0:1] * b[..., 1:2]
+
+        headings = [
+            sin_diff(f(obs, "slot_yaw_cos_sin_2"), f(obs, "block_yaw_cos_sin_2")),  # doubled already
+            sin_diff(desired[..., 3:5], achieved[..., 3:5]),
+            sin_diff(f(obs, "target_tool_yaw_cos_sin"), f(obs, "tool_yaw_cos_sin")),
+        ]
+        return th.cat([obs / self.obs_scale, achieved / self.goal_scale, desired / self.goal_scale, *fine, *headings],
+                      dim=-1)

@@ -1,0 +1,105 @@
+"""Benchmark: SAC training throughput on JengaTower-v0, against SAC on panda-gym's PandaPickAndPlace-v3.
+
+``python bench/train_speed.py [--steps N] [--repeat R] [--seed S] [--skip-panda]``
+
+Both models are SAC + HER with the settings of ``hyperparams/sac.yml`` (MultiInputPolicy, 3 x 256
+units, batch 256, one gradient step per env step, one torch thread), so the comparison is of the
+environments' cost inside a training loop: an env step plus a gradient step. Each model first
+fills ``learning_starts`` steps (outside the clock); then every round trains each model for N env
+steps, in an order alternating from round to round so load drift hits both alike. The rates are
+medians over R rounds; "x panda" is the median over rounds of Jenga's rate divided by panda's rate
+in the same round. panda-gym is the optional ``bench`` extra (``pip install -e '.[bench]'``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run from a checkout without installing
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from env_speed import machine_info, quiet_stdout  # noqa: E402
+
+with quiet_stdout():
+    import gymnasium as gym
+    import torch
+    from stable_baselines3 import SAC, HerReplayBuffer
+
+    import jenga_gym  # noqa: F401  (registers JengaTower-v0)
+    from agents.training import algo_kwargs, load_hyperparams
+
+    try:
+        import panda_gym  # noqa: F401  (registers the Panda envs)
+    except ImportError:
+        panda_gym = None
+
+_LEARNING_STARTS = 500  # steps of random actions before the clock starts (both models)
+
+
+def make_model(env_id: str, seed: int, **env_kwargs) -> SAC:
+    """SAC + HER as ``hyperparams/sac.yml`` trains JengaTower-v0; panda gets the same settings
+    with the default features extractor (``agents.features.JengaFeatures`` reads Jenga's
+    observation layout only)."""
+    hp = algo_kwargs(load_hyperparams("sac", "JengaTower-v0"), n_actions=1)
+    policy_kwargs = dict(hp.get("policy_kwargs") or {})
+    if not env_id.startswith("JengaTower"):
+        policy_kwargs.pop("features_extractor_class", None)
+    with quiet_stdout():
+        env = gym.make(env_id, **env_kwargs)
+    return SAC(
+        "MultiInputPolicy", env, seed=seed, device="cpu", verbose=0,
+        learning_starts=_LEARNING_STARTS, buffer_size=100_000, batch_size=hp["batch_size"], gamma=hp["gamma"],
+        tau=hp["tau"], learning_rate=hp["learning_rate"], replay_buffer_class=HerReplayBuffer,
+        replay_buffer_kwargs=hp["replay_buffer_kwargs"], policy_kwargs=policy_kwargs,
+    )
+
+
+def train_rate(model: SAC, steps: int) -> float:
+    start = time.perf_counter()
+    model.learn(steps, reset_num_timesteps=False, progress_bar=False)
+    return steps / (time.perf_counter() - start)
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(prog="python bench/train_speed.py", description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=1000, help="env steps per model per round (default 1000)")
+    parser.add_argument("--repeat", type=int, default=3, help="rounds (default 3)")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--skip-panda", action="store_true", help="leave the panda baseline out")
+    args = parser.parse_args(argv)
+    if args.steps < 1 or args.repeat < 1:
+        parser.error(f"--steps and --repeat must be >= 1, got {args.steps} and {args.repeat}")
+    use_panda = panda_gym is not None and not args.skip_panda
+    if panda_gym is None and not args.skip_panda:
+        print("panda-gym is not installed (pip install -e '.[bench]'): baseline left out")
+    torch.set_num_threads(1)
+    print(machine_info())
+    models = {"JengaTower-v0 (cartesian)": make_model("JengaTower-v0", args.seed, action_mode="cartesian")}
+    if use_panda:
+        models["PandaPickAndPlace-v3 (ee)"] = make_model("PandaPickAndPlace-v3", args.seed)
+    for model in models.values():  # fill learning_starts outside the clock
+        model.learn(_LEARNING_STARTS, progress_bar=False)
+    rates: dict[str, list[float]] = {label: [] for label in models}
+    labels = list(models)
+    for r in range(args.repeat):
+        for label in labels if r % 2 == 0 else labels[::-1]:
+            rates[label].append(train_rate(models[label], args.steps))
+        print(f"round {r + 1}/{args.repeat}: " + ", ".join(f"{k} {v[-1]:.1f} steps/s" for k, v in rates.items()),
+              flush=True)
+    print(f"\nSAC + HER training, {args.steps} env steps (and as many gradient steps) per round, "
+          f"median of {args.repeat} rounds:")
+    panda = rates.get("PandaPickAndPlace-v3 (ee)")
+    for label, values in rates.items():
+        line = f"  {label:28s} {statistics.median(values):7.1f} env steps/s"
+        if panda and label.startswith("Jenga"):
+            line += f"   {statistics.median(a / b for a, b in zip(values, panda)):.2f} x panda"
+        print(line)
+    print(f"load avg after: {machine_info().rsplit('load avg ', 1)[1]}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,15 @@
+# TD3 + HER from scratch on the single-block task.
+JengaTower-v0:
+  n_timesteps: 300000
+  env_kwargs: {action_mode: cartesian, blocks_per_episode: 1, start_layers: random, reward_type: sparse}
+  policy: MultiInputPolicy
+  buffer_size: 300000
+  batch_size: 256
+  gamma: 0.95
+  tau: 0.05
+  learning_rate: 0.001
+  learning_starts: 2000
+  noise_std: 0.2
+  replay_buffer_class: HerReplayBuffer
+  replay_buffer_kwargs: {n_sampled_goal: 4, goal_selection_strategy: future}
+  policy_kwargs: {net_arch: [256, 256, 256]}
