@@ -332,6 +332,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--n-envs", type=int, default=1, help="parallel worker processes (default 1)")
     parser.add_argument("--output", help="folder for results.json, results.md and success.png")
     parser.add_argument("--video", help="also render the first episode of the first policy to this .gif/.mp4")
+    parser.add_argument("--frame-every", type=int, help="with --video, keep every N-th step (default: real time at 12 fps)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     return parser
 
@@ -345,6 +346,8 @@ def main(argv: list[str] | None = None) -> dict[str, dict]:
         parser.error(f"--n-envs must be >= 1, got {args.n_envs}")
     if args.video and Path(args.video).suffix.lower() not in (".gif", ".mp4"):
         parser.error(f"--video must end in .gif or .mp4, got {args.video!r}")
+    if args.frame_every is not None and args.frame_every < 1:
+        parser.error(f"--frame-every must be >= 1, got {args.frame_every}")
     start = time.perf_counter()
     try:
         results = evaluate(args.policy, args.env_kwargs, args.episodes, args.seed, args.n_envs, args.algo,
@@ -361,7 +364,8 @@ def main(argv: list[str] | None = None) -> dict[str, dict]:
         for path in write_outputs(summary, results, args.output, settings):
             print(f"wrote {path}")
     if args.video:
-        _, n = record_video(args.policy[0], args.video, args.env_kwargs, args.seed, args.algo, args.env)
+        _, n = record_video(args.policy[0], args.video, args.env_kwargs, args.seed, args.algo, args.env,
+                            frame_every=args.frame_every)
         print(f"wrote {args.video} ({n} frames)")
     return summary
 

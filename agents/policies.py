@@ -12,7 +12,7 @@ import numpy as np
 
 from agents.scripted import ScriptedExpert
 
-__all__ = ["ALGOS", "RandomPolicy", "load_policy", "algo_of_model", "load_model"]
+__all__ = ["ALGOS", "RandomPolicy", "load_policy", "algo_of_model", "load_model", "export_model", "main"]
 
 
 def _algos() -> dict:
@@ -118,3 +118,45 @@ def load_policy(spec: str, env: gym.Env, algo: str | None = None, seed: int = 0)
     if not Path(spec).exists():
         raise FileNotFoundError(f"policy {spec!r} is neither 'scripted', 'random' nor an existing model file")
     return load_model(spec, algo, env)
+
+
+def export_model(source: str | Path, destination: str | Path, algo: str | None = None) -> Path:
+    """Copy a trained model without what only training needs: the optimisers' moment
+    estimates (half the file) and the replay buffer settings. The copy loads and acts exactly
+    like the original; training it further starts its optimisers afresh.
+
+    :return: the written path
+    """
+    from agents.cli import atomic_write
+
+    model = load_model(source, algo)
+    for optimizer in [getattr(model.policy, "optimizer", None), getattr(getattr(model, "actor", None), "optimizer", None),
+                      getattr(getattr(model, "critic", None), "optimizer", None), getattr(model, "ent_coef_optimizer", None)]:
+        if optimizer is not None:
+            optimizer.state.clear()
+    destination = Path(destination)
+    destination.parent.mkdir(parents=True, exist_ok=True)
+    atomic_write(destination, lambda tmp: model.save(tmp))
+    return destination
+
+
+def main(argv: list[str] | None = None) -> Path:
+    """``python -m agents.policies SOURCE.zip DESTINATION.zip``: :func:`export_model`."""
+    import argparse
+
+    parser = argparse.ArgumentParser(prog="python -m agents.policies",
+                                     description="Export a trained SB3 model without its optimiser state (for models/).")
+    parser.add_argument("source", help="a model .zip written by train.py")
+    parser.add_argument("destination", help="the .zip to write")
+    parser.add_argument("--algo", choices=ALGOS, help="algorithm (default: read from the file)")
+    args = parser.parse_args(argv)
+    try:
+        out = export_model(args.source, args.destination, args.algo)
+    except (FileNotFoundError, ValueError) as exc:
+        parser.exit(2, f"error: {exc}\n")
+    print(f"wrote {out} ({out.stat().st_size / 1e6:.1f} MB) from {args.source}")
+    return out
+
+
+if __name__ == "__main__":
+    main()

@@ -304,15 +304,17 @@ def _first(*values):
 
 def _demos(spec: str | dict, env_kwargs: dict) -> list:
     """The demonstration episodes of ``spec``: a dataset path, or (from the YAML) ``{path: ...,
-    episodes: N, noise: S, suction_flip: P, seed: K}``, the dataset recorded first with those
-    settings (every episode kept, DART noise) when the path does not exist yet."""
+    episodes: N, noise: S, suction_flip: P, seed: K, env_kwargs: {...}}``, the dataset recorded
+    first with those settings (every episode kept, DART noise; ``env_kwargs`` over the
+    training's) when the path does not exist yet."""
     from agents.demos import load_demos, record_demos
 
     path = str(spec["path"]) if isinstance(spec, dict) else str(spec)
     if isinstance(spec, dict) and not Path(path).exists():
         record = {k: spec[k] for k in ("noise", "suction_flip", "seed") if k in spec}
-        print(f"recording {spec['episodes']} expert episodes into {path} ({record})", flush=True)
-        rec = record_demos(int(spec["episodes"]), env_kwargs, only_success=False, path_or_id=path, **record)
+        record_env = {**env_kwargs, **spec.get("env_kwargs", {})}
+        print(f"recording {spec['episodes']} expert episodes into {path} ({record}, env {record_env})", flush=True)
+        rec = record_demos(int(spec["episodes"]), record_env, only_success=False, path_or_id=path, **record)
         print(f"recorded {rec.transitions} transitions, {rec.success_rate:.0%} of the episodes successful", flush=True)
     demos = load_demos(path)
     print(f"demonstrations: {len(demos)} episodes from {path}", flush=True)

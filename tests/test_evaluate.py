@@ -230,6 +230,7 @@ def corrupt_zip(tmp_path_factory) -> Path:
     (["--episodes", "0"], "--episodes must be >= 1"),
     (["--n-envs", "0"], "--n-envs must be >= 1"),
     (["--video", "x.avi"], "--video must end in .gif or .mp4"),
+    (["--video", "x.gif", "--frame-every", "0"], "--frame-every must be >= 1, got 0"),
     (["--env-kwargs", "badentry"], "key:value"),
     (["--algo", "a2c"], "--algo"),
 ])

@@ -421,3 +421,23 @@ def test_learning_curves_of_several_runs(tmp_path, capsys):
         with pytest.raises(SystemExit):
             curves(bad + ["--output", str(tmp_path / "d.png")])
         assert message in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("algo", ["sac", "td3", "ppo"])
+def test_exported_model_acts_like_the_trained_one(algo, trained, tmp_path, capsys):
+    from agents.policies import main as export
+
+    source = trained(algo) / f"{ENV}.zip"
+    out = export([str(source), str(tmp_path / "m.zip")])
+    assert "wrote" in capsys.readouterr().out and out.stat().st_size < source.stat().st_size
+    original, copy = load_model(source), load_model(out)
+    env = gym.make(ENV, start_layers=17, steps_per_block=EPISODE_STEPS)
+    try:
+        obs = [env.reset(seed=s)[0] for s in range(3)]
+    finally:
+        env.close()
+    for o in obs:
+        np.testing.assert_array_equal(copy.predict(o, deterministic=True)[0], original.predict(o, deterministic=True)[0])
+    with pytest.raises(SystemExit) as exc:
+        export([str(tmp_path / "missing.zip"), str(tmp_path / "x.zip")])
+    assert exc.value.code == 2 and "does not exist" in capsys.readouterr().err
