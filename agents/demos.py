@@ -46,8 +46,8 @@ draws a noise level uniform in [0, S], every executed motion component gets Gaus
 standard deviation (in action units), and the suction command flips with probability
 ``--suction-flip`` per step; the expert's own action is stored beside it as the label. The states
 then cover the expert's recoveries from the small errors a cloned policy makes, which plain
-demonstrations never show: cloning noisy demonstrations took the single-block success from about
-30% to over 90% (README). Keep failed noisy episodes too (``--all``): their states are labelled
+demonstrations never show: cloning noisy demonstrations took the single-block success from
+0–40% to over 90% (README, "What mattered"). Keep failed noisy episodes too (``--all``): their states are labelled
 all the same.
 
 **Loading**: :func:`load_demos` returns Minari ``EpisodeData`` objects, :func:`to_transitions`
@@ -353,7 +353,11 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
 
     base = gym.make(env_id, **env_kwargs)
     policy = policy if policy is not None else ScriptedExpert.for_env(base)
-    noisy = NoisyPolicy(policy, noise, suction_flip) if noise > 0 or suction_flip > 0 else None
+    try:
+        noisy = NoisyPolicy(policy, noise, suction_flip) if noise or suction_flip else None  # validates both
+    except ValueError:
+        base.close()
+        raise
     env = _Recorder(base, noisy)
     acting = noisy or policy
     buffers, seeds, attempts, successes = [], [], 0, 0

@@ -174,6 +174,9 @@ def test_cli(tmp_path, capsys):
     with pytest.raises(SystemExit) as exc:  # no silent overwrite
         main(args)
     assert exc.value.code == 2 and "already exists" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exc:  # a negative noise level is refused, not ignored
+        main(["--episodes", "1", "--output", str(tmp_path / "neg"), "--noise", "-0.1", "--no-progress"])
+    assert exc.value.code == 2 and "noise must be a finite number >= 0, got -0.1" in capsys.readouterr().err
     with pytest.raises(ValueError, match="contradicts"):
         record_demos(1, {"action_mode": "joint"}, action_mode="cartesian", path_or_id=tmp_path / "x", progress=False)
 
