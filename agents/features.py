@@ -15,7 +15,7 @@ import gymnasium as gym
 import torch as th
 from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
 
-from jenga_gym.envs.jenga_tower import OBSERVATION_LAYOUT
+from jenga_gym.envs.jenga_tower import OBS_SIZE, OBSERVATION_LAYOUT, OBSERVATION_SLICES
 
 __all__ = ["JengaFeatures", "COARSE_SCALES", "FINE_SCALES"]
 
@@ -41,14 +41,6 @@ FINE_SCALES: tuple[tuple[str, float], ...] = (
 )
 
 
-def _slices() -> dict[str, slice]:
-    out, start = {}, 0
-    for name, size in OBSERVATION_LAYOUT:
-        out[name] = slice(start, start + size)
-        start += size
-    return out
-
-
 class JengaFeatures(BaseFeaturesExtractor):
     """Scaled observation, scaled goals, fine relative vectors and heading errors.
 
@@ -59,8 +51,8 @@ class JengaFeatures(BaseFeaturesExtractor):
     """
 
     def __init__(self, observation_space: gym.spaces.Dict):
-        self._slices = _slices()
-        n_obs = sum(size for _, size in OBSERVATION_LAYOUT)
+        self._slices = OBSERVATION_SLICES
+        n_obs = OBS_SIZE
         if observation_space["observation"].shape != (n_obs,):
             raise ValueError(f"JengaFeatures needs a JengaTower-v0 observation of size {n_obs}, "
                              f"got {observation_space['observation'].shape}")
@@ -69,7 +61,8 @@ class JengaFeatures(BaseFeaturesExtractor):
         scale = th.ones(n_obs)
         for name, _ in OBSERVATION_LAYOUT:
             scale[self._slices[name]] = COARSE_SCALES[name]
-        scale[self._slices["tower_top"].start::4] = 1.0  # the slots' filled flags
+        tower_top = self._slices["tower_top"]
+        scale[tower_top.start:tower_top.stop:4] = 1.0  # the slots' filled flags
         self.register_buffer("obs_scale", scale)
         goal_scale = th.tensor([0.3, 0.3, 0.3] + [1.0] * (n_goal - 3))
         self.register_buffer("goal_scale", goal_scale)

@@ -9,7 +9,7 @@ import torch
 
 import jenga_gym  # noqa: F401
 from agents.features import COARSE_SCALES, FINE_SCALES, JengaFeatures
-from jenga_gym.envs.jenga_tower import OBSERVATION_LAYOUT
+from jenga_gym.envs.jenga_tower import OBSERVATION_LAYOUT, OBSERVATION_SLICES
 
 torch.set_num_threads(1)
 
@@ -27,12 +27,7 @@ def _features(extractor: JengaFeatures, obs: dict) -> np.ndarray:
 
 
 def _slice(name: str) -> slice:
-    start = 0
-    for field, size in OBSERVATION_LAYOUT:
-        if field == name:
-            return slice(start, start + size)
-        start += size
-    raise KeyError(name)
+    return OBSERVATION_SLICES[name]
 
 
 def test_every_field_has_a_scale_and_the_features_are_bounded(env):

@@ -15,7 +15,7 @@ from jenga_gym.sim.scene import FeederConfig, JengaScene
 from jenga_gym.success import CRITERIA, block_yaw, goal_errors, placement_errors
 from jenga_gym.tower import TowerLayout
 
-__all__ = ["JengaTowerEnv", "OBSERVATION_LAYOUT", "ACTION_SCALES"]
+__all__ = ["JengaTowerEnv", "OBSERVATION_LAYOUT", "OBSERVATION_SLICES", "ACTION_SCALES", "obs_field"]
 
 # Per-step action scales: a full action moves the tool 15 mm (0.36 m/s at 24 Hz) and turns it
 # 0.15 rad, or turns each joint 0.05 rad.
@@ -52,10 +52,10 @@ OBSERVATION_LAYOUT: tuple[tuple[str, int], ...] = (
     ("slot_minus_block", 3),
     ("tower_top", 4 * _TOP_SLOTS),
 )
-_OBS_SLICES: dict[str, slice] = {}
+OBSERVATION_SLICES: dict[str, slice] = {}  # field name -> its slice of the observation vector
 _offset = 0
 for _name, _size in OBSERVATION_LAYOUT:
-    _OBS_SLICES[_name] = slice(_offset, _offset + _size)
+    OBSERVATION_SLICES[_name] = slice(_offset, _offset + _size)
     _offset += _size
 OBS_SIZE = _offset
 GOAL_SIZE = 6  # x, y, z (m), cos 2 yaw, sin 2 yaw, settled (1 when unheld and resting, tower undisturbed)
@@ -63,7 +63,7 @@ GOAL_SIZE = 6  # x, y, z (m), cos 2 yaw, sin 2 yaw, settled (1 when unheld and r
 
 def obs_field(observation: np.ndarray, name: str) -> np.ndarray:
     """One named field of an ``observation`` vector (see ``OBSERVATION_LAYOUT``)."""
-    return np.asarray(observation)[..., _OBS_SLICES[name]]
+    return np.asarray(observation)[..., OBSERVATION_SLICES[name]]
 
 
 def _doubled(yaw) -> np.ndarray:
