@@ -247,10 +247,13 @@ def train(args: argparse.Namespace) -> Path:
     callbacks = []
     if demos_spec and (anchored or not args.resume):  # a resumed run needs them only for the anchor
         demos_start = time.perf_counter()
+        from agents.demos import to_transitions
+
         demos = _demos(demos_spec, env_kwargs)
+        data = to_transitions(demos)  # once, for the cloning and the anchor
         if not args.resume:
-            _use_demos(model, demos, int(pretrain_epochs), args.algo)
-        anchor = _demo_anchor(model, demos, hp, seed, args.algo)
+            _use_demos(model, demos, data, int(pretrain_epochs), args.algo)
+        anchor = _demo_anchor(model, data, hp, seed, args.algo)
         if anchor is not None:
             callbacks.append(anchor)
         if not args.resume:
@@ -321,30 +324,30 @@ def _demos(spec: str | dict, env_kwargs: dict) -> list:
     return demos
 
 
-def _use_demos(model, demos: list, pretrain_epochs: int, algo: str) -> None:
-    """Seed the replay buffer with the demonstrations and behaviour-clone the actor on them."""
-    from agents.demos import fill_replay_buffer, pretrain_policy
+def _use_demos(model, demos: list, data: dict, pretrain_epochs: int, algo: str) -> None:
+    """Seed the replay buffer with the demonstrations and behaviour-clone the actor on their
+    transitions ``data`` (:func:`agents.demos.to_transitions`)."""
+    from agents.demos import clone_actions, demo_labels, fill_replay_buffer
 
     if algo in OFF_POLICY:
         added = fill_replay_buffer(model, demos)
         print(f"replay buffer seeded with {added} demonstration transitions", flush=True)
     if pretrain_epochs > 0:
-        losses = pretrain_policy(model, demos, epochs=pretrain_epochs)
+        losses = clone_actions(model, data["observation"], demo_labels(data), epochs=pretrain_epochs)
         print(f"policy pretrained for {pretrain_epochs} epochs (loss {losses[0]:.4f} -> {losses[-1]:.4f})", flush=True)
 
 
-def _demo_anchor(model, demos: list, hp: dict, seed: int, algo: str):
+def _demo_anchor(model, data: dict, hp: dict, seed: int, algo: str):
     """The :class:`agents.finetune.DemoAnchor` the YAML asks for (``hold_actor_steps``,
-    ``bc_steps``), or None."""
+    ``bc_steps``) on the demonstrations' transitions ``data``, or None."""
     hold, bc_steps = int(hp.get("hold_actor_steps", 0)), int(hp.get("bc_steps", 0))
     if hold == 0 and bc_steps == 0:
         return None
     if algo not in OFF_POLICY:
         raise ValueError(f"hold_actor_steps and bc_steps need an off-policy algorithm {OFF_POLICY}, not {algo!r}")
-    from agents.demos import BehaviourCloning, demo_labels, to_transitions
+    from agents.demos import BehaviourCloning, demo_labels
     from agents.finetune import DemoAnchor
 
-    data = to_transitions(demos)
     return DemoAnchor(BehaviourCloning(model, data["observation"], demo_labels(data)), hold, bc_steps,
                       batch_size=int(hp.get("batch_size", 256)), seed=seed)
 
