@@ -4,7 +4,9 @@
 See ``python train.py --help`` and ``agents/training.py``.
 """
 
+import sys
+
 from agents.training import main
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -2,13 +2,15 @@
 
 ``python -m agents.curves LABEL=RUN_DIR [LABEL=RUN_DIR ...] --output curve.png`` reads each run's
 ``evaluations.npz`` (written by ``train.py``: success of the fixed-seed evaluation episodes every
-``--eval-freq`` steps) and plots success rate against training steps, with 95% bands and the
-scripted expert's rate as a reference line.
+``--eval-freq`` steps) and plots success rate against training steps, each evaluation with its
+95% Wilson interval as a band (:func:`jenga_gym.stats.wilson_interval`, the interval of the
+evaluation tables too), and the scripted expert's rate as a reference line.
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -24,11 +26,11 @@ def load_curve(run: str | Path) -> tuple[np.ndarray, np.ndarray]:
     path = path / "evaluations.npz" if path.is_dir() else path
     if not path.is_file():
         raise FileNotFoundError(f"no evaluations.npz at {str(run)!r}: give a run folder of train.py")
-    data = np.load(path)
-    return data["timesteps"], data["successes"]
+    with np.load(path) as data:
+        return data["timesteps"], data["successes"]
 
 
-def main(argv: list[str] | None = None) -> Path:
+def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m agents.curves", description=__doc__.splitlines()[0])
     parser.add_argument("runs", nargs="+", metavar="LABEL=RUN_DIR", help="a label and a run folder of train.py")
     parser.add_argument("--output", required=True, help="PNG to write")
@@ -51,8 +53,8 @@ def main(argv: list[str] | None = None) -> Path:
     out = Path(args.output)
     atomic_write(out, lambda tmp: fig.savefig(tmp, dpi=100, format="png"))
     print(f"wrote {out} ({len(curves)} runs)")
-    return out
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

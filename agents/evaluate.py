@@ -14,7 +14,7 @@ import math
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict
 from multiprocessing import get_context
 from pathlib import Path
 
@@ -22,69 +22,13 @@ import gymnasium as gym
 import numpy as np
 
 from agents.cli import EnvKwargsAction, atomic_write
+from agents.policies import ALGOS, RandomPolicy, load_policy
+from agents.rollout import EpisodeResult, episode_options, run_episode
+from agents.video import make_video_env, record_video
+from jenga_gym import ENV_ID
+from jenga_gym.stats import wilson_interval
 
 __all__ = ["EpisodeResult", "run_episode", "evaluate", "summarize", "write_outputs", "wilson_interval", "main"]
-
-
-@dataclass
-class EpisodeResult:
-    """What one episode of one policy achieved."""
-
-    policy: str
-    seed: int
-    start_layers: int
-    blocks_to_place: int
-    blocks_placed: int
-    success: bool
-    collapsed: bool
-    completes_tower: bool
-    tower_stood: bool | None
-    steps: int
-    sim_time: float
-    wall_time: float
-    errors: list[dict[str, float]] = field(default_factory=list)
-
-
-def wilson_interval(successes: int, trials: int, z: float = 1.96) -> tuple[float, float]:
-    """95% Wilson score interval of a success rate."""
-    if trials == 0:
-        return (0.0, 1.0)
-    p = successes / trials
-    denom = 1 + z * z / trials
-    centre = (p + z * z / (2 * trials)) / denom
-    half = z * math.sqrt(p * (1 - p) / trials + z * z / (4 * trials * trials)) / denom
-    return (max(0.0, centre - half), min(1.0, centre + half))
-
-
-def episode_options(env: gym.Env, env_kwargs: dict, index: int) -> dict | None:
-    """Reset options of episode ``index``: layers spread evenly when start_layers is random."""
-    if env_kwargs.get("start_layers", "random") != "random":
-        return None
-    return {"start_layers": index % (env.unwrapped.max_start_layers + 1)}
-
-
-def run_episode(policy, env: gym.Env, seed: int, options: dict | None, name: str = "",
-                frames: list | None = None, frame_every: int = 2) -> EpisodeResult:
-    """Run one episode to its end; append rendered frames to ``frames`` when given."""
-    start = time.perf_counter()
-    obs, info = env.reset(seed=seed, options=options)
-    steps = 0
-    while True:
-        action, _ = policy.predict(obs, deterministic=True)
-        obs, _, terminated, truncated, info = env.step(action)
-        if frames is not None and steps % frame_every == 0:
-            frames.append(env.render())
-        steps += 1
-        if terminated or truncated:
-            break
-    base = env.unwrapped
-    completes = base.layers_at_start * base.layout.blocks_per_layer + base.blocks_per_episode == base.layout.n_blocks
-    return EpisodeResult(
-        policy=name, seed=seed, start_layers=info["start_layers"], blocks_to_place=info["blocks_to_place"],
-        blocks_placed=info["blocks_placed"], success=bool(info["is_success"]), collapsed=bool(info["collapsed"]),
-        completes_tower=bool(completes), tower_stood=info["tower_stood"], steps=steps, sim_time=float(info["sim_time"]),
-        wall_time=time.perf_counter() - start, errors=list(info["placement_errors"]),
-    )
 
 
 # -- workers (one environment and policy per process, reused across its episodes) -------------
@@ -92,9 +36,6 @@ _WORKER: dict = {}
 
 
 def _worker_episode(task: tuple) -> EpisodeResult:
-    import jenga_gym  # noqa: F401  (registers the environment in a spawned process)
-    from agents.policies import RandomPolicy, load_policy
-
     spec, algo, env_id, env_kwargs, seed, index = task
     key = (spec, algo, env_id, json.dumps(env_kwargs, sort_keys=True))
     if _WORKER.get("key") != key:
@@ -109,7 +50,7 @@ def _worker_episode(task: tuple) -> EpisodeResult:
 
 
 def evaluate(policies: list[str], env_kwargs: dict | None = None, episodes: int = 100, seed: int = 0,
-             n_envs: int = 1, algo: str | None = None, env_id: str = "JengaTower-v0",
+             n_envs: int = 1, algo: str | None = None, env_id: str = ENV_ID,
              progress: bool = True) -> dict[str, list[EpisodeResult]]:
     """Evaluate each policy on the same ``episodes`` seeds.
 
@@ -147,9 +88,6 @@ def evaluate(policies: list[str], env_kwargs: dict | None = None, episodes: int 
 
 def _check_policies(policies: list[str], env_id: str, env_kwargs: dict, algo: str | None) -> None:
     """Fail before the long run: every policy must load for this environment."""
-    import jenga_gym  # noqa: F401
-    from agents.policies import load_policy
-
     env = gym.make(env_id, **env_kwargs)
     try:
         for spec in policies:
@@ -269,7 +207,8 @@ def _bar_chart(summary: dict[str, dict], path: Path) -> None:
     x = np.arange(len(names))
     rate = np.array([summary[n]["block_success"] for n in names])
     ci = np.array([summary[n]["block_success_ci95"] for n in names]).T
-    ax.bar(x - 0.2, rate, 0.4, yerr=np.maximum(0.0, [rate - ci[0], ci[1] - rate]), capsize=4, label="per-block success (95% CI)",
+    ax.bar(x - 0.2, rate, 0.4, yerr=np.maximum(0.0, [rate - ci[0], ci[1] - rate]), capsize=4,
+           label="per-block success (95% CI)",
            color="#4c72b0")
     collapse = [summary[n]["collapse_rate"] for n in names]
     ax.bar(x + 0.2, collapse, 0.4, label="collapse rate", color="#c44e52")
@@ -277,54 +216,18 @@ def _bar_chart(summary: dict[str, dict], path: Path) -> None:
     ax.set_ylim(0, 1.05)
     ax.set_ylabel("rate")
     ax.legend(loc="upper right", fontsize=8)
-    ax.set_title("JengaTower-v0: the same seeds for every policy")
+    ax.set_title(f"{ENV_ID}: the same seeds for every policy")
     fig.tight_layout()
     atomic_write(path, fig.savefig)
-
-
-def record_video(policy_spec: str, path: str, env_kwargs: dict, seed: int, algo: str | None = None,
-                 env_id: str = "JengaTower-v0", fps: int = 12, size: int = 320, frame_every: int | None = None,
-                 final_frame: str | None = None) -> tuple[EpisodeResult, int]:
-    """Render one episode of a policy to an MP4 or GIF (every ``frame_every``-th step; default
-    real time at ``fps``), and its last frame to ``final_frame`` (PNG) if given.
-
-    :return: the episode's result and the number of frames written
-    """
-    import imageio.v2 as imageio
-
-    import jenga_gym  # noqa: F401
-    from agents.policies import load_policy
-
-    suffix = Path(path).suffix.lower()
-    if suffix not in (".gif", ".mp4"):
-        raise ValueError(f"video path must end in .gif or .mp4, got {path!r}")
-    kwargs = dict(env_kwargs, render_mode="rgb_array", render_size=(size, size))
-    env = gym.make(env_id, **kwargs)
-    policy = load_policy(policy_spec, env, algo, seed)
-    frames: list = []
-    every = frame_every or max(1, round(env.metadata["render_fps"] / fps))
-    result = run_episode(policy, env, seed, episode_options(env, env_kwargs, 0), name=policy_spec,
-                         frames=frames, frame_every=every)
-    frames.append(env.render())
-    env.close()
-    if final_frame:
-        Path(final_frame).parent.mkdir(parents=True, exist_ok=True)
-        imageio.imwrite(final_frame, frames[-1])
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    if suffix == ".gif":
-        imageio.mimsave(path, frames, duration=1000 / fps, loop=0)
-    else:
-        imageio.mimsave(path, frames, fps=fps, macro_block_size=1)
-    return result, len(frames)
 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="python -m agents.evaluate", description=__doc__.splitlines()[0])
     parser.add_argument("--policy", action="append", required=True,
                         help="'scripted', 'random' or a saved SB3 model (.zip); repeat to compare on the same seeds")
-    parser.add_argument("--algo", choices=["sac", "td3", "ddpg", "ppo", "tqc"],
+    parser.add_argument("--algo", choices=ALGOS,
                         help="algorithm of the model files (default: read from each file)")
-    parser.add_argument("--env", default="JengaTower-v0", help="environment id")
+    parser.add_argument("--env", default=ENV_ID, help="environment id")
     parser.add_argument("--env-kwargs", nargs="*", action=EnvKwargsAction, default={}, metavar="KEY:VALUE",
                         help="environment arguments, e.g. blocks_per_episode:54 start_layers:0 action_mode:joint")
     parser.add_argument("--episodes", type=int, default=100, help="episodes per policy (default 100)")
@@ -332,12 +235,14 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--n-envs", type=int, default=1, help="parallel worker processes (default 1)")
     parser.add_argument("--output", help="folder for results.json, results.md and success.png")
     parser.add_argument("--video", help="also render the first episode of the first policy to this .gif/.mp4")
-    parser.add_argument("--frame-every", type=int, help="with --video, keep every N-th step (default: real time at 12 fps)")
+    parser.add_argument("--frame-every", type=int,
+                        help="with --video, keep every N-th step (default: real time at 12 fps)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     return parser
 
 
-def main(argv: list[str] | None = None) -> dict[str, dict]:
+def main(argv: list[str] | None = None) -> int:
+    """``python -m agents.evaluate`` / ``jenga-evaluate``. :return: the exit code, 0 (bad arguments exit with 2)"""
     parser = build_parser()
     args = parser.parse_args(argv)
     if args.episodes < 1:
@@ -364,11 +269,16 @@ def main(argv: list[str] | None = None) -> dict[str, dict]:
         for path in write_outputs(summary, results, args.output, settings):
             print(f"wrote {path}")
     if args.video:
-        _, n = record_video(args.policy[0], args.video, args.env_kwargs, args.seed, args.algo, args.env,
-                            frame_every=args.frame_every)
-        print(f"wrote {args.video} ({n} frames)")
-    return summary
+        env = make_video_env(args.env_kwargs, env_id=args.env)
+        try:
+            policy = load_policy(args.policy[0], env, args.algo, args.seed)
+            recorded = record_video(policy, env, args.video, args.seed, episode_options(env, args.env_kwargs, 0),
+                                    frame_every=args.frame_every)
+        finally:
+            env.close()
+        print(f"wrote {args.video} ({recorded.frames} frames)")
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -15,6 +15,7 @@ import gymnasium as gym
 import torch as th
 from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
 
+from jenga_gym import ENV_ID
 from jenga_gym.envs.jenga_tower import OBS_SIZE, OBSERVATION_LAYOUT, OBSERVATION_SLICES
 
 __all__ = ["JengaFeatures", "COARSE_SCALES", "FINE_SCALES"]
@@ -54,7 +55,7 @@ class JengaFeatures(BaseFeaturesExtractor):
         self._slices = OBSERVATION_SLICES
         n_obs = OBS_SIZE
         if observation_space["observation"].shape != (n_obs,):
-            raise ValueError(f"JengaFeatures needs a JengaTower-v0 observation of size {n_obs}, "
+            raise ValueError(f"JengaFeatures needs a {ENV_ID} observation of size {n_obs}, "
                              f"got {observation_space['observation'].shape}")
         n_goal = observation_space["desired_goal"].shape[0]
         super().__init__(observation_space, features_dim=n_obs + 2 * n_goal + 3 * len(FINE_SCALES) + 3)

@@ -20,7 +20,7 @@ import copy
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
-from agents.demos import BehaviourCloning
+from agents.cloning import BehaviourCloning
 
 __all__ = ["DemoAnchor"]
 
@@ -42,7 +42,8 @@ class DemoAnchor(BaseCallback):
         for name, value in (("hold_steps", hold_steps), ("bc_steps", bc_steps), ("batch_size", batch_size)):
             if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < (name == "batch_size"):
                 raise ValueError(f"{name} must be an int >= {int(name == 'batch_size')}, got {value!r}")
-        self.cloning, self.hold_steps, self.bc_steps, self.batch_size = cloning, int(hold_steps), int(bc_steps), int(batch_size)
+        self.cloning = cloning
+        self.hold_steps, self.bc_steps, self.batch_size = int(hold_steps), int(bc_steps), int(batch_size)
         self._rng = np.random.default_rng(seed)
         self.bc_updates = 0
         self.last_bc_loss = float("nan")
@@ -74,7 +75,8 @@ class DemoAnchor(BaseCallback):
         if new_updates <= 0 or self.bc_steps == 0:
             return
         self.model.policy.set_training_mode(True)
-        losses = [self.cloning.step(self.model.actor.optimizer, self._rng.integers(0, len(self.cloning), self.batch_size))
+        optimizer = self.model.actor.optimizer
+        losses = [self.cloning.step(optimizer, self._rng.integers(0, len(self.cloning), self.batch_size))
                   for _ in range(new_updates * self.bc_steps)]
         self.model.policy.set_training_mode(False)
         self.bc_updates += len(losses)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import json
+import sys
 import zipfile
 from pathlib import Path
 
@@ -23,6 +24,13 @@ def _algos() -> dict:
 
 
 ALGOS = ("sac", "td3", "ddpg", "ppo", "tqc")
+
+
+def algo_class(name: str) -> type:
+    """The SB3 (or sb3-contrib) class of the algorithm ``name``, one of :data:`ALGOS`."""
+    if name not in ALGOS:
+        raise ValueError(f"algo must be one of {list(ALGOS)}, got {name!r}")
+    return _algos()[name]
 
 
 class RandomPolicy:
@@ -108,9 +116,12 @@ def _check_spaces(model, env: gym.Env, path) -> None:
 
 
 def load_policy(spec: str, env: gym.Env, algo: str | None = None, seed: int = 0):
-    """``"scripted"``, ``"random"`` or the path of a saved SB3 model, ready to ``predict``."""
+    """``"scripted"``, ``"random"`` or the path of a saved SB3 model, ready to ``predict``.
+
+    The scripted expert is made for ``env``: its action mode, arm and tower.
+    """
     if spec == "scripted":
-        return ScriptedExpert(env.unwrapped.action_mode)
+        return ScriptedExpert.for_env(env)
     if spec == "random":
         return RandomPolicy(env.action_space, seed)
     if not Path(spec).exists() and Path(spec + ".zip").exists():
@@ -130,8 +141,10 @@ def export_model(source: str | Path, destination: str | Path, algo: str | None =
     from agents.cli import atomic_write
 
     model = load_model(source, algo)
-    for optimizer in [getattr(model.policy, "optimizer", None), getattr(getattr(model, "actor", None), "optimizer", None),
-                      getattr(getattr(model, "critic", None), "optimizer", None), getattr(model, "ent_coef_optimizer", None)]:
+    for optimizer in [getattr(model.policy, "optimizer", None),
+                      getattr(getattr(model, "actor", None), "optimizer", None),
+                      getattr(getattr(model, "critic", None), "optimizer", None),
+                      getattr(model, "ent_coef_optimizer", None)]:
         if optimizer is not None:
             optimizer.state.clear()
     destination = Path(destination)
@@ -140,12 +153,13 @@ def export_model(source: str | Path, destination: str | Path, algo: str | None =
     return destination
 
 
-def main(argv: list[str] | None = None) -> Path:
+def main(argv: list[str] | None = None) -> int:
     """``python -m agents.policies SOURCE.zip DESTINATION.zip``: :func:`export_model`."""
     import argparse
 
-    parser = argparse.ArgumentParser(prog="python -m agents.policies",
-                                     description="Export a trained SB3 model without its optimiser state (for models/).")
+    parser = argparse.ArgumentParser(
+        prog="python -m agents.policies",
+        description="Export a trained SB3 model without its optimiser state (for models/).")
     parser.add_argument("source", help="a model .zip written by train.py")
     parser.add_argument("destination", help="the .zip to write")
     parser.add_argument("--algo", choices=ALGOS, help="algorithm (default: read from the file)")
@@ -155,8 +169,8 @@ def main(argv: list[str] | None = None) -> Path:
     except (FileNotFoundError, ValueError) as exc:
         parser.exit(2, f"error: {exc}\n")
     print(f"wrote {out} ({out.stat().st_size / 1e6:.1f} MB) from {args.source}")
-    return out
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -2,33 +2,127 @@
 
 It reads only the observation and keeps no memory: each step it works out from what it sees
 which phase it is in (approach, descend and attach, lift, carry while turning to the layer's
-yaw, descend, release, retreat), so it recovers by itself when a block slips or drops.
-``python -m agents.scripted --video build.gif`` records it building.
+yaw, descend, release, retreat), so it recovers by itself when a block slips or drops. Its
+distances and tolerances are the named :class:`ExpertSettings`; the arm, the tower and the
+action scales are the environment's (:meth:`ScriptedExpert.for_env`).
+``python -m agents.scripted --output build.gif`` records it building.
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+import numbers
+import sys
+from dataclasses import dataclass, fields
 
 import numpy as np
 
+from agents.cli import EnvKwargsAction
+from agents.video import check_video_path, make_video_env, record_video
 from jenga_gym.envs.jenga_tower import ACTION_SCALES, obs_field
-from jenga_gym.kinematics import ArmSpec, UnreachableError, inverse_kinematics
+from jenga_gym.kinematics import ArmSpec, UnreachableError, inverse_kinematics, q5_for_heading
+from jenga_gym.tower import TowerLayout
 
-__all__ = ["ScriptedExpert"]
+__all__ = ["ExpertSettings", "ScriptedExpert", "main"]
 
-_H = 0.015  # block height (m)
-_APPROACH = 0.04  # m above a block's top before going down to it
-_CLEARANCE = 0.03  # m between the held block and the tower's top while carrying
-_RELEASE_HEIGHT = 0.0012  # m: the block's bottom above its support where the descent aims
-# Let go once the block is within this band of heights above its slot (m) and this close in x-y:
-# wide enough that a cloned policy, whose height control is good to a millimetre, still meets it.
-_RELEASE_BAND = (-0.0005, 0.0025)
-_RELEASE_XY = 0.002
-_SLOW = 0.004  # m per step in the last centimetres of a descent
-_TOWER_RADIUS = 0.09  # m around the target slot inside which the tool keeps above the tower
-_Q5_LIMIT = math.pi / 2
+
+@dataclass(frozen=True)
+class ExpertSettings:
+    """The expert's distances (m) and angles (rad); the defaults are the tuned ones.
+
+    Approach and pick:
+
+    :param approach_height: height above a block's top face where the tool lines up before going down (m)
+    :param pick_xy: x-y alignment of the tool over the block's top needed to start going down (m)
+    :param pick_xy_descending: x-y alignment needed to keep going down once on the way (m); wider
+        than ``pick_xy`` so the descent does not stutter
+    :param pick_yaw: heading alignment needed to go down (rad)
+    :param press_depth: the descent aims this far below the block's top, so the cup meets it and seals (m)
+    :param pick_slow_zone: the last distance above the block's top covered at ``slow_step`` (m)
+
+    Carry and place:
+
+    :param carry_clearance: gap between the held block's bottom and the tower's top while carrying (m)
+    :param place_xy: x-y alignment over the placing point needed to start going down (m)
+    :param place_xy_descending: x-y alignment needed to keep going down (m)
+    :param place_yaw: heading alignment needed to go down (rad)
+    :param place_slow_zone: the last distance above the placing point covered at ``slow_step`` (m)
+    :param release_height: the descent aims the block's bottom this far above its support (m)
+    :param release_band: (low, high): let go once the block's bottom is this far above its slot's (m);
+        wide enough that a cloned policy, whose height control is good to a millimetre, still meets it
+    :param release_xy: let go only within this x-y distance of the slot (m)
+
+    After a release, and moving about:
+
+    :param placed_xy: a released block within this x-y distance of its slot counts as placed (m)
+    :param placed_z: ... and within this height of it (m)
+    :param placed_yaw: ... and this heading of it (rad)
+    :param retreat_height: after a placement the tool backs off to this far above the carry height (m)
+    :param tower_radius: within this x-y distance of the target slot the tool keeps above the tower (m)
+    :param tower_clear_margin: leaving the tower, the tool first rises to the carry height plus this,
+        and counts as risen once within this below the carry height (m)
+    :param off_target_xy: a tool farther than this in x-y from where it goes down moves at a safe height (m)
+    :param descent_depth: a tool this far below a travel height counts as on its way down (m)
+    :param reapproach_rise: off target on the way down to a block, the tool rises this far above
+        ``approach_height`` before moving sideways (m)
+    :param slow_step: largest step in the slow zones (m per control step)
+    :param reach_margin: the carry height keeps this far inside the arm's reach (m)
+    :param grasp_headings: tool headings tried relative to a block's long axis, evenly over a half turn
+    """
+
+    approach_height: float = 0.04
+    pick_xy: float = 0.003
+    pick_xy_descending: float = 0.006
+    pick_yaw: float = math.radians(3)
+    press_depth: float = 0.004
+    pick_slow_zone: float = 0.015
+    carry_clearance: float = 0.03
+    place_xy: float = 0.004
+    place_xy_descending: float = 0.008
+    place_yaw: float = math.radians(2)
+    place_slow_zone: float = 0.02
+    release_height: float = 0.0012
+    release_band: tuple[float, float] = (-0.0005, 0.0025)
+    release_xy: float = 0.002
+    placed_xy: float = 0.008
+    placed_z: float = 0.006
+    placed_yaw: float = math.radians(5)
+    retreat_height: float = 0.02
+    tower_radius: float = 0.09
+    tower_clear_margin: float = 0.005
+    off_target_xy: float = 0.01
+    descent_depth: float = 0.01
+    reapproach_rise: float = 0.01
+    slow_step: float = 0.004
+    reach_margin: float = 0.005
+    grasp_headings: int = 36
+
+    _ANGLES = ("pick_yaw", "place_yaw", "placed_yaw")
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            name, value = f.name, getattr(self, f.name)
+            if name == "grasp_headings":
+                if isinstance(value, bool) or not (isinstance(value, numbers.Integral) and 1 <= value <= 3600):
+                    raise ValueError(f"ExpertSettings.grasp_headings must be an int in [1, 3600], got {value!r}")
+            elif name == "release_band":
+                band = tuple(value)
+                if not (len(band) == 2 and all(_is_finite(v) for v in band) and -0.01 <= band[0] < band[1] <= 0.01):
+                    raise ValueError(f"ExpertSettings.release_band must be (low, high) with -0.01 <= low < high "
+                                     f"<= 0.01 m, got {value!r}")
+                object.__setattr__(self, name, (float(band[0]), float(band[1])))
+            elif name in self._ANGLES:
+                if not (_is_finite(value) and 0.0 < value <= math.pi / 2):
+                    raise ValueError(f"ExpertSettings.{name} must be an angle in (0, pi/2] rad, got {value!r}")
+            elif not (_is_finite(value) and 0.0 <= value <= 0.5):
+                raise ValueError(f"ExpertSettings.{name} must be a distance in [0, 0.5] m, got {value!r}")
+        if self.slow_step <= 0.0:
+            raise ValueError(f"ExpertSettings.slow_step must be > 0 m, got {self.slow_step!r}")
+
+
+def _is_finite(value) -> bool:
+    return isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(value)
 
 
 def _wrap(angle: float) -> float:
@@ -40,40 +134,54 @@ def _rotate_z(v: np.ndarray, angle: float) -> np.ndarray:
     return np.array([c * v[0] - s * v[1], s * v[0] + c * v[1], v[2]])
 
 
-def _yaw_in_range(yaw: float, q1: float) -> float:
-    """The tool heading equivalent to ``yaw`` for a block (mod pi) with q5 nearest 0.
-
-    q5 = 90 deg + q1 - yaw must stay in [-90, 90] deg; q5 near 0 leaves room either way."""
-    q5 = math.remainder(math.pi / 2 + q1 - yaw, math.pi)
-    return math.pi / 2 + q1 - q5
-
-
-def _q5_margin(yaw: float, q1: float) -> float:
-    return _Q5_LIMIT - abs(math.remainder(math.pi / 2 + q1 - yaw, math.pi))
+def _env_attribute(env, name: str):
+    """An attribute of a (possibly wrapped) environment, or of every environment of a vector one."""
+    if hasattr(env, "get_attr"):  # SB3 VecEnv or Gymnasium VectorEnv
+        values = list(env.get_attr(name))
+        if any(v != values[0] for v in values[1:]):
+            raise ValueError(f"the environments of this vector env differ in {name!r}; one expert needs one task")
+        return values[0]
+    return getattr(env.unwrapped, name)
 
 
 class ScriptedExpert:
     """An analytic pick-and-place policy with Stable-Baselines3's ``predict`` interface.
 
     :param action_mode: the environment's action mode, ``"cartesian"`` or ``"joint"``
-    :param spec: the arm (must match the environment's)
+    :param spec: the arm; must be the environment's (:meth:`for_env` reads it), default ``ArmSpec()``
+    :param layout: the tower; must be the environment's, default ``TowerLayout()``
+    :param settings: distances and tolerances, default ``ExpertSettings()``
     """
 
-    def __init__(self, action_mode: str = "cartesian", spec: ArmSpec | None = None):
+    def __init__(self, action_mode: str = "cartesian", spec: ArmSpec | None = None,
+                 layout: TowerLayout | None = None, settings: ExpertSettings | None = None):
         if action_mode not in ACTION_SCALES:
             raise ValueError(f"action_mode must be one of {sorted(ACTION_SCALES)}, got {action_mode!r}")
+        for value, cls, what in ((spec, ArmSpec, "spec"), (layout, TowerLayout, "layout"),
+                                 (settings, ExpertSettings, "settings")):
+            if value is not None and not isinstance(value, cls):
+                raise TypeError(f"{what} must be {cls.__name__} or None, got {type(value).__name__}")
         self.action_mode = action_mode
         self.spec = spec or ArmSpec()
+        self.layout = layout or TowerLayout()
+        self.settings = settings or ExpertSettings()
         self._scale = ACTION_SCALES[action_mode]
-
-    _YAW_STEP = 0.15  # rad per step
+        self._block_height = self.layout.block.height
+        # Step limits of the tool-space plan, as tuned. Position: the norm of the mode's first three
+        # action scales (cartesian 26 mm; joint 0.087, joint radians read as metres, which only
+        # means "as fast as the joints allow": the joint step is then scaled down as a whole). Yaw:
+        # the cartesian action's turn per step, in joint mode too (its scales have no yaw).
+        self._max_step = float(np.linalg.norm(self._scale[:3]))
+        self._yaw_step = float(ACTION_SCALES["cartesian"][3])
+        # q5 folded by the block's half turn lands in [centre - 90, centre + 90] deg of its limits.
+        self._q5_centre = 0.5 * (self.spec.q_min[4] + self.spec.q_max[4])
 
     @classmethod
-    def for_env(cls, env) -> "ScriptedExpert":
-        """The expert matching an environment (or vector environment) of ``JengaTower-v0``."""
-        base = env.unwrapped if hasattr(env, "unwrapped") else env
-        mode = base.get_attr("action_mode")[0] if hasattr(base, "get_attr") else base.action_mode
-        return cls(mode)
+    def for_env(cls, env, settings: ExpertSettings | None = None) -> ScriptedExpert:
+        """The expert for an environment of ``JengaTower-v0`` (wrapped or not) or a vector
+        environment of them: its action mode, arm and tower."""
+        return cls(_env_attribute(env, "action_mode"), _env_attribute(env, "spec_arm"),
+                   _env_attribute(env, "layout"), settings)
 
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
         """Actions for one observation dict or a batch of them (leading axis).
@@ -97,7 +205,7 @@ class ScriptedExpert:
         if norm > max_step:
             delta *= max_step / norm
         dyaw = _wrap(yaw - cmd_yaw)
-        dyaw = min(max(dyaw, -self._YAW_STEP), self._YAW_STEP)
+        dyaw = min(max(dyaw, -self._yaw_step), self._yaw_step)
         if self.action_mode == "cartesian":
             action = np.concatenate([delta, [dyaw]]) / self._scale
         else:
@@ -115,12 +223,27 @@ class ScriptedExpert:
             q = inverse_kinematics(tuple(float(v) for v in position), None, spec=self.spec)
         except UnreachableError:
             return fallback
-        q5 = math.remainder(math.pi / 2 + q[0] - yaw, 2 * math.pi)
-        q[4] = min(max(q5, self.spec.q_min[4]), self.spec.q_max[4])
+        q[4] = q5_for_heading(q[0], yaw, self.spec)
         return q
+
+    def _folded_q5(self, yaw: float, q1: float) -> float:
+        """q5 for tool heading ``yaw`` at base angle ``q1``, using the block's half turn to bring it
+        within 90 deg of the middle of q5's range."""
+        return self._q5_centre + math.remainder(math.pi / 2 + q1 - yaw - self._q5_centre, math.pi)
+
+    def _yaw_in_range(self, yaw: float, q1: float) -> float:
+        """The tool heading equivalent to ``yaw`` for a block (mod pi) with q5 nearest the middle
+        of its range, which leaves room to turn either way."""
+        return math.pi / 2 + q1 - self._folded_q5(yaw, q1)
+
+    def _q5_margin(self, yaw: float, q1: float) -> float:
+        """How far (rad) the folded q5 for ``yaw`` stays inside q5's limits."""
+        q5 = self._folded_q5(yaw, q1)
+        return min(self.spec.q_max[4] - q5, q5 - self.spec.q_min[4])
 
     def _plan(self, o: np.ndarray) -> tuple[np.ndarray, float, bool, float]:
         """(tool waypoint (m), tool yaw (rad), suction on, largest step (m)) for this observation."""
+        s, h = self.settings, self._block_height
         tool = obs_field(o, "tool_position")
         tool_yaw = math.atan2(*obs_field(o, "tool_yaw_cos_sin")[::-1])
         held = obs_field(o, "suction_on_held")[1] > 0.5
@@ -128,108 +251,161 @@ class ScriptedExpert:
         block_yaw = 0.5 * math.atan2(*obs_field(o, "block_yaw_cos_sin_2")[::-1])
         slot = obs_field(o, "slot_position")
         slot_yaw = 0.5 * math.atan2(*obs_field(o, "slot_yaw_cos_sin_2")[::-1])
-        carry_z = slot[2] + _H / 2 + _H + _CLEARANCE  # tool height that keeps the block above the tower
+        carry_z = slot[2] + h / 2 + h + s.carry_clearance  # tool height that keeps the block above the tower
         lift_z = min(carry_z, self._highest_tool_z(tool))  # far out, the arm cannot reach that high
         q1_slot = math.atan2(-slot[0], slot[1])
-        fast = float(np.linalg.norm(self._scale[:3]))
+        fast = self._max_step
 
         if not held:
             off = slot - block
             turned = abs(math.remainder(block_yaw - slot_yaw, math.pi))
-            if math.hypot(off[0], off[1]) < 0.008 and abs(off[2]) < 0.006 and turned < math.radians(5):
+            if math.hypot(off[0], off[1]) < s.placed_xy and abs(off[2]) < s.placed_z and turned < s.placed_yaw:
                 # Released in its slot: back off upwards, vacuum off.
-                return np.array([tool[0], tool[1], carry_z + 0.02]), tool_yaw, False, fast
-            top = block + np.array([0.0, 0.0, _H / 2])
+                return np.array([tool[0], tool[1], carry_z + s.retreat_height]), tool_yaw, False, fast
+            top = block + np.array([0.0, 0.0, h / 2])
             q1_pick = math.atan2(-top[0], top[1])
             grasp = self._grasp_offset(block_yaw, slot_yaw, q1_pick, q1_slot)
-            yaw = _yaw_in_range(block_yaw + grasp, q1_pick)
+            yaw = self._yaw_in_range(block_yaw + grasp, q1_pick)
             xy_err = math.hypot(*(tool[:2] - top[:2]))
             yaw_err = abs(math.remainder(tool_yaw - yaw, math.pi))
-            if xy_err > 0.01 and math.hypot(*(tool[:2] - slot[:2])) < _TOWER_RADIUS:
+            if xy_err > s.off_target_xy and math.hypot(*(tool[:2] - slot[:2])) < s.tower_radius:
                 # Over the tower (just after a placement): clear its top before moving sideways.
-                if tool[2] < carry_z - 0.005:
-                    return np.array([tool[0], tool[1], carry_z + 0.005]), tool_yaw, False, fast
-                return np.array([top[0], top[1], carry_z + 0.005]), yaw, False, fast
-            descending = tool[2] < top[2] + _APPROACH - 0.01
-            if xy_err > (0.006 if descending else 0.003) or yaw_err > math.radians(3):
-                if descending and xy_err > 0.01:
-                    return np.array([tool[0], tool[1], top[2] + _APPROACH + 0.01]), yaw, False, fast
-                return np.array([top[0], top[1], top[2] + _APPROACH]), yaw, False, fast
+                if tool[2] < carry_z - s.tower_clear_margin:
+                    return np.array([tool[0], tool[1], carry_z + s.tower_clear_margin]), tool_yaw, False, fast
+                return np.array([top[0], top[1], carry_z + s.tower_clear_margin]), yaw, False, fast
+            descending = tool[2] < top[2] + s.approach_height - s.descent_depth
+            if xy_err > (s.pick_xy_descending if descending else s.pick_xy) or yaw_err > s.pick_yaw:
+                if descending and xy_err > s.off_target_xy:
+                    rise = top[2] + s.approach_height + s.reapproach_rise
+                    return np.array([tool[0], tool[1], rise]), yaw, False, fast
+                return np.array([top[0], top[1], top[2] + s.approach_height]), yaw, False, fast
             # Above the block: go down onto it with the vacuum on; contact seals the cup.
-            step = fast if tool[2] > top[2] + 0.015 else _SLOW
-            return np.array([top[0], top[1], top[2] - 0.004]), yaw, True, step
+            step = fast if tool[2] > top[2] + s.pick_slow_zone else s.slow_step
+            return np.array([top[0], top[1], top[2] - s.press_depth]), yaw, True, step
 
         # Holding: where must the tool go so that the block lands in its slot?
         # The block sits where the cup sealed: keep that offset, turned to the placing heading.
         offset_in_tool = _rotate_z(block - tool, -tool_yaw)
         block_in_tool = 0.5 * math.atan2(*obs_field(o, "block_yaw_in_tool_cos_sin_2")[::-1])
-        place_yaw = _yaw_in_range(slot_yaw - block_in_tool, q1_slot)
-        place = slot - _rotate_z(offset_in_tool, place_yaw) + np.array([0.0, 0.0, _RELEASE_HEIGHT])
+        place_yaw = self._yaw_in_range(slot_yaw - block_in_tool, q1_slot)
+        place = slot - _rotate_z(offset_in_tool, place_yaw) + np.array([0.0, 0.0, s.release_height])
         xy_err = math.hypot(*(tool[:2] - place[:2]))
         yaw_err = abs(math.remainder(tool_yaw - place_yaw, math.pi))
-        descending = tool[2] < carry_z - 0.01 and xy_err < 0.01
-        if xy_err > (0.008 if descending else 0.004) or yaw_err > math.radians(2):
-            if tool[2] < lift_z - 0.01 and xy_err > 0.01:
+        descending = tool[2] < carry_z - s.descent_depth and xy_err < s.off_target_xy
+        if xy_err > (s.place_xy_descending if descending else s.place_xy) or yaw_err > s.place_yaw:
+            if tool[2] < lift_z - s.descent_depth and xy_err > s.off_target_xy:
                 return np.array([tool[0], tool[1], lift_z]), place_yaw, True, fast
             return np.array([place[0], place[1], max(carry_z, place[2])]), place_yaw, True, fast
         miss = slot - block
-        if _RELEASE_BAND[0] < -miss[2] < _RELEASE_BAND[1] and math.hypot(miss[0], miss[1]) < _RELEASE_XY:
-            return place, place_yaw, False, _SLOW  # let go
-        step = fast if tool[2] > place[2] + 0.02 else _SLOW
+        if s.release_band[0] < -miss[2] < s.release_band[1] and math.hypot(miss[0], miss[1]) < s.release_xy:
+            return place, place_yaw, False, s.slow_step  # let go
+        step = fast if tool[2] > place[2] + s.place_slow_zone else s.slow_step
         return place, place_yaw, True, step
 
-    def _highest_tool_z(self, tool: np.ndarray, margin: float = 0.005) -> float:
+    def _highest_tool_z(self, tool: np.ndarray) -> float:
         """Highest top-down tool height (m) at the tool's horizontal distance from the base: the
         wrist can be at most sqrt(d2^2 + d3^2 + 2 d2 d3 cos(q3_max)) from joint 2."""
         s = self.spec
-        reach = math.sqrt(s.d2**2 + s.d3**2 + 2 * s.d2 * s.d3 * math.cos(s.q_max[2])) - margin
+        reach = math.sqrt(s.d2**2 + s.d3**2 + 2 * s.d2 * s.d3 * math.cos(s.q_max[2])) - self.settings.reach_margin
         r = math.hypot(tool[0], tool[1])
         return math.sqrt(max(reach**2 - r**2, 0.0)) + s.d1 - s.d4 - s.d5
 
-    @staticmethod
-    def _grasp_offset(block_yaw: float, slot_yaw: float, q1_pick: float, q1_slot: float) -> float:
+    def _grasp_offset(self, block_yaw: float, slot_yaw: float, q1_pick: float, q1_slot: float) -> float:
         """Tool heading relative to the block's long axis at the pick, chosen so that q5 keeps the
         most margin both at the pick and at the slot (one layer parity needs q5 near 80 deg if
         the tool simply follows the long axis)."""
+        n = self.settings.grasp_headings
         best, best_margin = 0.0, -math.inf
-        for k in range(-18, 18):
-            delta = k * math.pi / 36
-            margin = min(_q5_margin(block_yaw + delta, q1_pick), _q5_margin(slot_yaw + delta, q1_slot))
-            if margin > best_margin + 1e-9:
+        for k in range(-(n // 2), n - n // 2):
+            delta = k * math.pi / n
+            margin = min(self._q5_margin(block_yaw + delta, q1_pick), self._q5_margin(slot_yaw + delta, q1_slot))
+            if margin > best_margin + 1e-9:  # ties keep the first, smallest turn
                 best, best_margin = delta, margin
         return best
 
 
-def main(argv: list[str] | None = None) -> None:
-    from agents.evaluate import record_video
+class _DeprecatedAlias(argparse.Action):
+    """A flag's old name: still works, with a warning naming the new one."""
 
-    parser = argparse.ArgumentParser(prog="python -m agents.scripted",
-                                     description="Run the scripted expert and record it as a GIF or MP4.")
-    parser.add_argument("--video", default="expert.gif", help="output .gif or .mp4 (default expert.gif)")
-    parser.add_argument("--blocks", type=int, default=3, help="blocks to place, 1..54 (default 3)")
-    parser.add_argument("--start-layers", type=int, default=0, help="layers already built (default 0)")
-    parser.add_argument("--action-mode", choices=sorted(ACTION_SCALES), default="cartesian")
-    parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--every", type=int, default=2, help="keep every N-th step as a frame (default 2)")
+    def __init__(self, option_strings, dest, new_flag: str, **kwargs):
+        super().__init__(option_strings, dest, **kwargs)
+        self.new_flag = new_flag
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        print(f"{parser.prog}: warning: {option_string} is deprecated, use {self.new_flag}", file=sys.stderr)
+        setattr(namespace, self.dest, values)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="python -m agents.scripted",
+        description="Run the scripted expert for one episode and record it as a GIF or MP4.")
+    parser.add_argument("--output", "--video", dest="output", default="expert.gif", metavar="PATH",
+                        help="the video to write, .gif or .mp4 (default expert.gif); --video is the same flag")
+    parser.add_argument("--env-kwargs", nargs="*", action=EnvKwargsAction, default={}, metavar="KEY:VALUE",
+                        help="environment arguments, e.g. blocks_per_episode:54 start_layers:0 action_mode:joint "
+                             "(defaults here: blocks_per_episode:3 start_layers:0)")
+    parser.add_argument("--blocks", type=int, metavar="N",
+                        help="the same as --env-kwargs blocks_per_episode:N (default 3)")
+    parser.add_argument("--start-layers", type=int, metavar="N",
+                        help="the same as --env-kwargs start_layers:N (default 0)")
+    parser.add_argument("--action-mode", choices=sorted(ACTION_SCALES), metavar="MODE",
+                        help="the same as --env-kwargs action_mode:MODE, cartesian (default) or joint")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the episode (default 0)")
+    parser.add_argument("--frame-every", type=int, default=2, metavar="N",
+                        help="keep every N-th step as a frame (default 2)")
+    parser.add_argument("--every", type=int, dest="frame_every", action=_DeprecatedAlias, help=argparse.SUPPRESS,
+                        metavar="N", new_flag="--frame-every")
     parser.add_argument("--fps", type=int, default=12, help="frames per second of the video (default 12)")
     parser.add_argument("--size", type=int, default=320, help="frame width and height in pixels (default 320)")
-    parser.add_argument("--final-frame", help="also save the last frame as a PNG")
+    parser.add_argument("--final-frame", metavar="PATH", help="also save the last frame as a PNG")
+    return parser
+
+
+def _env_kwargs(parser: argparse.ArgumentParser, args: argparse.Namespace) -> dict:
+    """``--env-kwargs`` over this command's defaults, and the alias flags over both."""
+    kwargs = {"blocks_per_episode": 3, "start_layers": 0, **args.env_kwargs}
+    aliases = (("--blocks", args.blocks, "blocks_per_episode"), ("--start-layers", args.start_layers, "start_layers"),
+               ("--action-mode", args.action_mode, "action_mode"))
+    for flag, value, key in aliases:
+        if value is None:
+            continue
+        if key in args.env_kwargs and args.env_kwargs[key] != value:
+            parser.error(f"{flag} {value} contradicts --env-kwargs {key}:{args.env_kwargs[key]}")
+        kwargs[key] = value
+    return kwargs
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m agents.scripted``: record one episode of the expert; prints what it did.
+
+    :return: the exit code, 0 (bad arguments exit with 2 through argparse)
+    """
+    parser = build_parser()
     args = parser.parse_args(argv)
-    if not 1 <= args.blocks <= 54:
-        parser.error(f"--blocks must be in [1, 54], got {args.blocks}")
-    max_layers = (54 - args.blocks) // 3
-    if not 0 <= args.start_layers <= max_layers:
-        parser.error(f"--start-layers must be in [0, {max_layers}] for --blocks {args.blocks}, got {args.start_layers}")
-    if args.every < 1 or args.fps < 1 or not 16 <= args.size <= 4096:
-        parser.error("--every and --fps must be >= 1 and --size in [16, 4096]")
-    env_kwargs = {"blocks_per_episode": args.blocks, "start_layers": args.start_layers, "action_mode": args.action_mode}
-    result, frames = record_video("scripted", args.video, env_kwargs, args.seed, fps=args.fps, size=args.size,
-                                  frame_every=args.every, final_frame=args.final_frame)
-    print(f"placed {result.blocks_placed}/{result.blocks_to_place} blocks in {result.steps} steps, "
-          f"{result.sim_time:.1f} s simulated, {result.wall_time:.1f} s wall; success {result.success}, "
-          f"collapsed {result.collapsed}")
-    print(f"wrote {args.video} ({frames} frames)" + (f" and {args.final_frame}" if args.final_frame else ""))
+    if args.frame_every < 1 or args.fps < 1 or not 16 <= args.size <= 4096:
+        parser.error("--frame-every and --fps must be >= 1 and --size in [16, 4096]")
+    try:
+        check_video_path(args.output)
+    except ValueError as exc:
+        parser.error(f"--output: {exc}")
+    env_kwargs = _env_kwargs(parser, args)
+    try:
+        env = make_video_env(env_kwargs, size=args.size)
+    except (TypeError, ValueError) as exc:  # unknown or out-of-range environment arguments
+        parser.error(f"environment arguments {env_kwargs}: {exc}")
+    try:
+        recorded = record_video(ScriptedExpert.for_env(env), env, args.output, args.seed, fps=args.fps,
+                                frame_every=args.frame_every, final_frame=args.final_frame)
+    finally:
+        env.close()
+    episode = recorded.episode
+    print(f"placed {episode.blocks_placed}/{episode.blocks_to_place} blocks in {episode.steps} steps, "
+          f"{episode.sim_time:.1f} s simulated, {episode.wall_time:.1f} s wall; success {episode.success}, "
+          f"collapsed {episode.collapsed}")
+    print(f"wrote {args.output} ({recorded.frames} frames)" + (f" and {args.final_frame}" if args.final_frame else ""))
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

@@ -1,10 +1,21 @@
 """Training of Stable-Baselines3 agents on ``JengaTower-v0`` (the logic behind ``train.py``).
 
 Conventions of rl-baselines3-zoo: hyperparameters in ``hyperparams/<algo>.yml`` (one entry per
-environment id), runs in ``logs/<algo>/<env>_<n>/`` holding the model (``<env>.zip``),
-``best_model.zip``, ``evaluations.npz``, ``config.yml``, checkpoints and TensorBoard logs.
-Every file is written atomically; Ctrl-C saves the model and replay buffer and exits cleanly;
-``--resume RUN_DIR`` continues a run, step count and replay buffer included.
+environment id), runs in ``logs/<algo>/<env>_<n>/`` (the files are listed in :mod:`agents.runs`).
+As in the zoo's ``ExperimentManager``, a session is first its settings, a :class:`TrainConfig`
+(command-line flags over the YAML entry over the built-in :data:`DEFAULTS`; a resumed run takes its
+own ``config.yml``), then the steps of an :class:`Experiment`: set-up (environment, model,
+demonstrations and their anchor, callbacks), learning, saving, and the closing comparison with the
+scripted expert. Every file is written atomically; Ctrl-C (or SIGTERM) saves the model and replay
+buffer and exits cleanly; ``--resume RUN_DIR`` continues a run, step count and replay buffer included.
+
+**Hyperparameter files**: ``-conf PATH`` is read as given. Without it, ``<algo>.yml`` is the first of
+
+1. ``./hyperparams/<algo>.yml``, in the working directory (the zoo's convention, and a way to
+   override the shipped files);
+2. ``hyperparams/<algo>.yml`` of the source checkout this module is in (a checkout, or an
+   editable install);
+3. the copy shipped inside the installed package as ``agents.hyperparams`` (package data).
 """
 
 from __future__ import annotations
@@ -13,55 +24,221 @@ import argparse
 import signal
 import sys
 import time
+from dataclasses import dataclass
+from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import yaml
 
 from agents.cli import EnvKwargsAction, atomic_write
-from agents.policies import ALGOS
+from agents.policies import ALGOS, algo_class
+from agents.runs import (
+    CONFIG,
+    EVALUATIONS,
+    model_file,
+    next_run_folder,
+    replay_buffer_file,
+    save_model,
+    write_progress,
+    write_yaml,
+)
 
-__all__ = ["main", "build_parser", "load_hyperparams", "next_run_folder", "train"]
+if TYPE_CHECKING:
+    from importlib.resources.abc import Traversable
 
-REPO = Path(__file__).resolve().parent.parent
-HYPERPARAMS_DIR = REPO / "hyperparams"
+__all__ = ["OFF_POLICY", "DEFAULTS", "TrainConfig", "Experiment", "train", "hyperparams_file", "load_hyperparams",
+           "algo_kwargs", "make_env", "build_parser", "main"]
+
 OFF_POLICY = ("sac", "td3", "ddpg", "tqc")
+CHECKOUT_HYPERPARAMS = Path(__file__).resolve().parent.parent / "hyperparams"
+# What a run gets when neither the command line nor the YAML entry says.
+DEFAULTS: dict[str, int] = {"n_timesteps": 100_000, "n_envs": 1, "pretrain_epochs": 0, "eval_episodes": 20}
 # Keys of a hyperparameter entry that are not arguments of the algorithm.
 _OWN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "demos", "pretrain_epochs", "torch_threads", "eval_episodes",
              "hold_actor_steps", "bc_steps")
 
 
+# -- hyperparameters -----------------------------------------------------------------------------
+def hyperparams_file(algo: str, path: str | Path | None = None) -> Path | Traversable:
+    """The YAML file to read: ``path`` if given, else ``<algo>.yml`` where the module docstring says.
+
+    :raise FileNotFoundError: ``path`` does not exist, or no ``<algo>.yml`` is found
+    """
+    if path:
+        path = Path(path)
+        if not path.exists():
+            raise FileNotFoundError(f"hyperparameter file {str(path)!r} does not exist")
+        return path
+    name = f"{algo}.yml"
+    for folder in (Path("hyperparams"), CHECKOUT_HYPERPARAMS):
+        if (folder / name).is_file():
+            return folder / name
+    try:
+        shipped = resources.files("agents.hyperparams") / name
+    except (ModuleNotFoundError, TypeError):  # not installed, or installed before the YAMLs were shipped
+        shipped = None
+    if shipped is not None and shipped.is_file():
+        return shipped
+    raise FileNotFoundError(f"no hyperparameter file {name!r} in ./hyperparams/, {CHECKOUT_HYPERPARAMS}/ or the "
+                            f"installed package; give one with -conf")
+
+
 def load_hyperparams(algo: str, env_id: str, path: str | Path | None = None) -> dict[str, Any]:
-    """The YAML entry for ``env_id`` in ``hyperparams/<algo>.yml`` (or ``path``)."""
-    path = Path(path) if path else HYPERPARAMS_DIR / f"{algo}.yml"
-    if not path.exists():
-        raise FileNotFoundError(f"hyperparameter file {str(path)!r} does not exist")
-    with open(path) as f:
+    """The YAML entry for ``env_id`` in ``hyperparams/<algo>.yml`` (:func:`hyperparams_file`), or in ``path``."""
+    file = hyperparams_file(algo, path)
+    with file.open() as f:
         entries = yaml.safe_load(f) or {}
     if env_id not in entries:
-        raise ValueError(f"{str(path)!r} has no entry for {env_id!r}; it has {sorted(entries)}")
+        raise ValueError(f"{str(file)!r} has no entry for {env_id!r}; it has {sorted(entries)}")
     return dict(entries[env_id])
 
 
-def next_run_folder(log_folder: str | Path, algo: str, env_id: str) -> Path:
-    """``<log_folder>/<algo>/<env_id>_<n>`` with n one more than the last run's."""
-    base = Path(log_folder) / algo
-    base.mkdir(parents=True, exist_ok=True)
-    taken = [int(p.name.rsplit("_", 1)[1]) for p in base.glob(f"{env_id}_*") if p.name.rsplit("_", 1)[1].isdigit()]
-    folder = base / f"{env_id}_{max(taken, default=0) + 1}"
-    folder.mkdir()
-    return folder
+def _first(*values):
+    """The first value that is not None."""
+    return next(v for v in values if v is not None)
 
 
-def save_model(model, path: Path, with_buffer: bool = True) -> None:
-    """The model (``path``, a .zip) and, for off-policy algorithms, its replay buffer beside it."""
-    atomic_write(path, lambda tmp: model.save(tmp))
-    if with_buffer and getattr(model, "replay_buffer", None) is not None:
-        buffer = path.with_name(path.stem + "_replay_buffer.pkl")
-        atomic_write(buffer, lambda tmp: model.save_replay_buffer(tmp))
+# -- the settings of a session -------------------------------------------------------------------
+@dataclass(frozen=True)
+class TrainConfig:
+    """The settings of one training session, checked.
+
+    The fields up to ``command`` say what the run is and are its ``config.yml``
+    (:meth:`run_settings`); the others say how this session goes and come from the command line
+    every time, a resumed run's included.
+
+    :param algo: one of :data:`agents.policies.ALGOS`
+    :param env_id: the Gymnasium id
+    :param env_kwargs: the environment's arguments (the YAML's with the command line's over them)
+    :param hyperparams: the YAML entry, as read
+    :param n_timesteps: total environment steps of the run (a resumed run's included)
+    :param n_envs: parallel environments (subprocesses when > 1)
+    :param seed: of the model, the environments and the periodic evaluation's episodes
+    :param demos: a dataset path, or the YAML's ``{path, episodes, noise, ...}`` to record it when missing
+    :param pretrain_epochs: behaviour-cloning epochs on ``demos`` before online training
+    :param eval_episodes: episodes per periodic evaluation
+    :param command: the command line that started the run
+    :param log_folder: runs go to ``<log_folder>/<algo>/<env_id>_<n>/``
+    :param eval_freq: steps between periodic evaluations (0: only one at the end)
+    :param save_freq: steps between checkpoints (0: none)
+    :param final_eval_episodes: episodes of the closing comparison with the scripted expert (0: none)
+    :param eval_seed: first seed of the closing comparison
+    :param progress: show progress bars
+    :param resume: the run folder this session continues (None: a new run)
+    """
+
+    algo: str
+    env_id: str
+    env_kwargs: dict[str, Any]
+    hyperparams: dict[str, Any]
+    n_timesteps: int = DEFAULTS["n_timesteps"]
+    n_envs: int = DEFAULTS["n_envs"]
+    seed: int = 0
+    demos: str | dict[str, Any] | None = None
+    pretrain_epochs: int = DEFAULTS["pretrain_epochs"]
+    eval_episodes: int = DEFAULTS["eval_episodes"]
+    command: str = ""
+    log_folder: Path = Path("logs")
+    eval_freq: int = 10_000
+    save_freq: int = 10_000
+    final_eval_episodes: int = 100
+    eval_seed: int = 0
+    progress: bool = True
+    resume: Path | None = None
+
+    def __post_init__(self) -> None:
+        if self.algo not in ALGOS:
+            raise ValueError(f"algo must be one of {list(ALGOS)}, got {self.algo!r}")
+        for name, least in (("n_timesteps", 1), ("n_envs", 1), ("pretrain_epochs", 0), ("eval_episodes", 0),
+                            ("eval_freq", 0), ("save_freq", 0), ("final_eval_episodes", 0)):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < least:
+                raise ValueError(f"{name} must be an int >= {least}, got {value!r}")
+        if self.anchored and not self.demos:
+            raise ValueError("hold_actor_steps and bc_steps need demonstrations: give --demos or a demos entry in "
+                             "the YAML")
+        if self.anchored and self.algo not in OFF_POLICY:
+            raise ValueError(f"hold_actor_steps and bc_steps need an off-policy algorithm {OFF_POLICY}, "
+                             f"not {self.algo!r}")
+        if self.demos and self.pretrain_epochs > 0 and self.algo not in OFF_POLICY:
+            raise ValueError(f"pretrain_epochs (behaviour cloning) needs an off-policy algorithm {OFF_POLICY}, "
+                             f"not {self.algo!r}")
+
+    @classmethod
+    def from_args(cls, args: argparse.Namespace) -> TrainConfig:
+        """The settings the parsed command line (:func:`build_parser`) asks for.
+
+        A new run: each setting from its flag if given, else the YAML entry, else :data:`DEFAULTS`.
+        ``--resume``: the run's own ``config.yml``, only ``-n`` and this session's flags over it.
+        """
+        session = {"log_folder": Path(args.log_folder), "eval_freq": args.eval_freq, "save_freq": args.save_freq,
+                   "final_eval_episodes": args.final_eval_episodes, "eval_seed": args.eval_seed,
+                   "progress": not args.no_progress}
+        if args.resume:
+            return cls.from_run(args.resume, args.n_timesteps, **session)
+        hp = load_hyperparams(args.algo, args.env, args.hyperparams)
+
+        def setting(name: str, flag):
+            return int(_first(flag, hp.get(name), DEFAULTS[name]))
+
+        return cls(algo=args.algo, env_id=args.env, env_kwargs={**hp.get("env_kwargs", {}), **args.env_kwargs},
+                   hyperparams=hp, n_timesteps=setting("n_timesteps", args.n_timesteps),
+                   n_envs=setting("n_envs", args.n_envs), seed=args.seed, demos=args.demos or hp.get("demos"),
+                   pretrain_epochs=setting("pretrain_epochs", args.pretrain_epochs),
+                   eval_episodes=setting("eval_episodes", args.eval_episodes), command=" ".join(sys.argv), **session)
+
+    @classmethod
+    def from_run(cls, run: str | Path, n_timesteps: int | None = None, **session) -> TrainConfig:
+        """The settings of an existing run folder (or of its model .zip), to continue it.
+
+        :param n_timesteps: a new total of steps (None: the run's)
+        :param session: this session's settings (``eval_freq``, ...)
+        :raise FileNotFoundError: the folder has no ``config.yml``
+        """
+        folder = Path(run)
+        if folder.suffix == ".zip":
+            folder = folder.parent
+        path = folder / CONFIG
+        if not path.exists():
+            raise FileNotFoundError(f"--resume {str(run)!r}: no {CONFIG} in {str(folder)!r}")
+        saved = yaml.safe_load(path.read_text())
+        return cls(algo=saved["algo"], env_id=saved["env"], env_kwargs=saved["env_kwargs"],
+                   hyperparams=saved["hyperparams"], n_timesteps=int(n_timesteps or saved["n_timesteps"]),
+                   n_envs=saved["n_envs"], seed=saved["seed"], demos=saved.get("demos"),
+                   pretrain_epochs=saved["pretrain_epochs"], eval_episodes=saved["eval_episodes"],
+                   command=saved.get("command", ""), resume=folder, **session)
+
+    def run_settings(self) -> dict[str, Any]:
+        """What the run is, as its ``config.yml`` holds it."""
+        return {"algo": self.algo, "env": self.env_id, "env_kwargs": self.env_kwargs, "hyperparams": self.hyperparams,
+                "n_timesteps": self.n_timesteps, "n_envs": self.n_envs, "seed": self.seed, "demos": self.demos,
+                "pretrain_epochs": self.pretrain_epochs, "eval_episodes": self.eval_episodes, "command": self.command}
+
+    @property
+    def hold_actor_steps(self) -> int:
+        """Steps the actor is held at its clone (:class:`agents.finetune.DemoAnchor`), from the YAML."""
+        return int(self.hyperparams.get("hold_actor_steps", 0))
+
+    @property
+    def bc_steps(self) -> int:
+        """Behaviour-cloning steps after each gradient step (:class:`agents.finetune.DemoAnchor`), from the YAML."""
+        return int(self.hyperparams.get("bc_steps", 0))
+
+    @property
+    def anchored(self) -> bool:
+        """Whether online training is anchored to the demonstrations."""
+        return bool(self.hold_actor_steps or self.bc_steps)
+
+    @property
+    def torch_threads(self) -> int:
+        """Torch threads (the YAML's, default one: two threads collapse to a quarter of the rate when anything
+        else runs)."""
+        return int(self.hyperparams.get("torch_threads", 1))
 
 
+# -- environment and model -----------------------------------------------------------------------
 def algo_kwargs(hp: dict[str, Any], n_actions: int) -> dict[str, Any]:
     """The YAML entry as keyword arguments of the algorithm, its names turned into SB3 objects."""
     from stable_baselines3 import HerReplayBuffer
@@ -111,206 +288,13 @@ def make_env(env_id: str, env_kwargs: dict, n_envs: int, seed: int):
                         vec_env_cls=SubprocVecEnv if n_envs > 1 else DummyVecEnv)
 
 
-class _Callbacks:
-    """Periodic evaluation on fixed seeds (success rate, best model) and atomic checkpoints."""
-
-    @staticmethod
-    def build(run: Path, env_id: str, env_kwargs: dict, eval_freq: int, eval_episodes: int, save_freq: int,
-              n_envs: int, seed: int):
-        from stable_baselines3.common.callbacks import BaseCallback
-
-        import gymnasium as gym
-
-        from agents.evaluate import episode_options, run_episode
-
-        class SuccessEval(BaseCallback):
-            def __init__(self):
-                super().__init__()
-                self.env = gym.make(env_id, **env_kwargs)
-                self.timesteps: list[int] = []
-                self.success: list[list[float]] = []
-                self.best = -1.0
-                path = run / "evaluations.npz"
-                if path.exists():  # resuming: keep the curve
-                    data = np.load(path)
-                    self.timesteps = data["timesteps"].tolist()
-                    self.success = data["successes"].tolist()
-                    self.best = float(np.max(np.mean(data["successes"], axis=1))) if len(self.timesteps) else -1.0
-                self._last = self.timesteps[-1] if self.timesteps else 0
-
-            def _on_training_start(self) -> None:
-                if eval_freq > 0 and not self.timesteps:  # the starting point of the curve
-                    self.num_timesteps = self.model.num_timesteps
-                    self.evaluate()
-
-            def _on_step(self) -> bool:
-                if eval_freq > 0 and self.num_timesteps - self._last >= eval_freq:
-                    self._last = self.num_timesteps
-                    self.evaluate()
-                return True
-
-            def evaluate(self) -> float:
-                results = [run_episode(self.model, self.env, 10_000 + seed + i,
-                                       episode_options(self.env, env_kwargs, i)) for i in range(eval_episodes)]
-                rate = [float(r.success) for r in results]
-                self.timesteps.append(int(self.num_timesteps))
-                self.success.append(rate)
-                mean = float(np.mean(rate))
-                self.logger.record("eval/success_rate", mean)
-                print(f"[eval] {self.num_timesteps} steps: success {mean:.0%} over {eval_episodes} episodes", flush=True)
-                atomic_write(run / "evaluations.npz", lambda tmp: np.savez(
-                    open(tmp, "wb"), timesteps=np.array(self.timesteps), successes=np.array(self.success)))
-                if mean >= self.best:  # ties go to the later, longer-trained model
-                    self.best = mean
-                    save_model(self.model, run / "best_model.zip", with_buffer=False)
-                return mean
-
-        class Checkpoint(BaseCallback):
-            def __init__(self):
-                super().__init__()
-                self._last = 0
-
-            def _on_training_start(self) -> None:
-                self._last = self.num_timesteps
-
-            def _on_step(self) -> bool:
-                if save_freq > 0 and self.num_timesteps - self._last >= save_freq:
-                    self._last = self.num_timesteps
-                    save_model(self.model, run / f"{env_id}.zip")
-                    _write_state(run, self.model.num_timesteps)
-                return True
-
-        return SuccessEval(), Checkpoint()
-
-
-def _write_state(run: Path, timesteps: int) -> None:
-    atomic_write(run / "progress.yml", lambda tmp: tmp.write_text(yaml.safe_dump({"num_timesteps": int(timesteps)})))
-
-
-def train(args: argparse.Namespace) -> Path:
-    """Train as the parsed command line says. :return: the run folder"""
-    import torch
-    from stable_baselines3.common.utils import set_random_seed
-
-    from agents.policies import _algos
-
-    if args.resume:
-        run = Path(args.resume)
-        if run.suffix == ".zip":
-            run = run.parent
-        config_path = run / "config.yml"
-        if not config_path.exists():
-            raise FileNotFoundError(f"--resume {str(args.resume)!r}: no config.yml in {str(run)!r}")
-        config = yaml.safe_load(config_path.read_text())
-        args.algo, args.env = config["algo"], config["env"]  # the run's, whatever the flags say
-        hp, env_kwargs = config["hyperparams"], config["env_kwargs"]
-        n_timesteps = args.n_timesteps or config["n_timesteps"]
-        n_envs, seed = config["n_envs"], config["seed"]
-        eval_episodes, pretrain_epochs = config["eval_episodes"], 0
-    else:
-        hp = load_hyperparams(args.algo, args.env, args.hyperparams)
-        env_kwargs = {**hp.get("env_kwargs", {}), **args.env_kwargs}
-        # Flags given on the command line win over the YAML, the YAML over the built-in defaults.
-        pretrain_epochs = _first(args.pretrain_epochs, hp.get("pretrain_epochs"), 0)
-        eval_episodes = _first(args.eval_episodes, hp.get("eval_episodes"), 20)
-        n_timesteps = int(args.n_timesteps or hp.get("n_timesteps", 100_000))
-        n_envs = int(args.n_envs or hp.get("n_envs", 1))
-        seed = args.seed
-        run = next_run_folder(args.log_folder, args.algo, args.env)
-        config = {"algo": args.algo, "env": args.env, "env_kwargs": env_kwargs, "hyperparams": hp,
-                  "n_timesteps": n_timesteps, "n_envs": n_envs, "seed": seed, "demos": args.demos or hp.get("demos"),
-                  "pretrain_epochs": pretrain_epochs, "eval_episodes": eval_episodes,
-                  "command": " ".join(sys.argv)}
-        atomic_write(run / "config.yml", lambda tmp: tmp.write_text(yaml.safe_dump(config, sort_keys=False)))
-    # One torch thread: two threads collapse to a quarter of the rate when anything else runs.
-    algo_cls = _algos()[args.algo]
-    torch.set_num_threads(int(hp.get("torch_threads", 1)))
-    set_random_seed(seed)
-    env = make_env(args.env, env_kwargs, n_envs, seed)
-    model_path = run / f"{args.env}.zip"
-    if args.resume:
-        if not model_path.exists():
-            raise FileNotFoundError(f"--resume: no model {str(model_path)!r} to continue")
-        model = algo_cls.load(str(model_path), env=env, device="cpu", tensorboard_log=str(run / "tb"))
-        buffer = model_path.with_name(model_path.stem + "_replay_buffer.pkl")
-        if buffer.exists() and args.algo in OFF_POLICY:
-            model.load_replay_buffer(str(buffer))
-        print(f"resuming {run} at {model.num_timesteps} steps", flush=True)
-    else:
-        algo_hp = algo_kwargs(hp, env.action_space.shape[0])
-        policy = algo_hp.pop("policy", "MultiInputPolicy")
-        model = algo_cls(policy, env, seed=seed, device="cpu", verbose=0, tensorboard_log=str(run / "tb"), **algo_hp)
-    demos_spec = config.get("demos")
-    anchored = bool(hp.get("hold_actor_steps") or hp.get("bc_steps"))
-    if anchored and not demos_spec:
-        raise ValueError("hold_actor_steps and bc_steps need demonstrations: give --demos or a demos entry in the YAML")
-    callbacks = []
-    if demos_spec and (anchored or not args.resume):  # a resumed run needs them only for the anchor
-        demos_start = time.perf_counter()
-        from agents.demos import to_transitions
-
-        demos = _demos(demos_spec, env_kwargs)
-        data = to_transitions(demos)  # once, for the cloning and the anchor
-        if not args.resume:
-            _use_demos(model, demos, data, int(pretrain_epochs), args.algo)
-        anchor = _demo_anchor(model, data, hp, seed, args.algo)
-        if anchor is not None:
-            callbacks.append(anchor)
-        if not args.resume:
-            atomic_write(run / "demos_timing.yml", lambda tmp: tmp.write_text(yaml.safe_dump(
-                {"wall_seconds": round(time.perf_counter() - demos_start, 1),
-                 "what": "recording (if the dataset was missing), replay-buffer seeding and cloning"})))
-    evaluator, checkpoint = _Callbacks.build(run, args.env, env_kwargs, args.eval_freq,
-                                             int(eval_episodes), args.save_freq,
-                                             n_envs, seed)
-    callbacks += [evaluator, checkpoint]
-    remaining = n_timesteps - model.num_timesteps
-    start = time.perf_counter()
-    interrupted = False
-    previous = signal.getsignal(signal.SIGTERM)
-    signal.signal(signal.SIGTERM, signal.default_int_handler)  # a kill saves like Ctrl-C
-    try:
-        if remaining > 0:
-            model.learn(remaining, callback=callbacks, reset_num_timesteps=not args.resume,
-                        progress_bar=not args.no_progress, tb_log_name="tb")
-    except KeyboardInterrupt:
-        interrupted = True
-        print(f"\ninterrupted at {model.num_timesteps} steps: saving", flush=True)
-    finally:
-        signal.signal(signal.SIGTERM, previous)
-    save_model(model, model_path)
-    _write_state(run, model.num_timesteps)
-    wall = time.perf_counter() - start
-    atomic_write(run / "timing.yml", lambda tmp: tmp.write_text(yaml.safe_dump(
-        {"num_timesteps": int(model.num_timesteps), "wall_seconds_this_session": round(wall, 1),
-         "steps_per_second": round(max(model.num_timesteps - (n_timesteps - remaining), 0) / max(wall, 1e-9), 1)})))
-    print(f"saved {model_path} ({model.num_timesteps} steps, {wall:.0f} s)", flush=True)
-    env.close()
-    if not interrupted and (not evaluator.timesteps or evaluator.timesteps[-1] != model.num_timesteps):
-        evaluator.init_callback(model)
-        evaluator.num_timesteps = model.num_timesteps
-        evaluator.evaluate()
-    evaluator.env.close()
-    if (run / "evaluations.npz").exists():
-        _learning_curve(run)
-    if interrupted:
-        return run
-    if args.final_eval_episodes > 0:
-        _final_comparison(run, model_path, args, env_kwargs)
-    return run
-
-
-def _first(*values):
-    """The first value that is not None."""
-    return next(v for v in values if v is not None)
-
-
-def _demos(spec: str | dict, env_kwargs: dict) -> list:
+def _load_or_record_demos(spec: str | dict, env_kwargs: dict) -> list:
     """The demonstration episodes of ``spec``: a dataset path, or (from the YAML) ``{path: ...,
     episodes: N, noise: S, suction_flip: P, seed: K, env_kwargs: {...}}``, the dataset recorded
     first with those settings (every episode kept, DART noise; ``env_kwargs`` over the
     training's) when the path does not exist yet."""
-    from agents.demos import load_demos, record_demos
+    from agents.dataset import load_demos
+    from agents.recording import record_demos
 
     path = str(spec["path"]) if isinstance(spec, dict) else str(spec)
     if isinstance(spec, dict) and not Path(path).exists():
@@ -324,54 +308,213 @@ def _demos(spec: str | dict, env_kwargs: dict) -> list:
     return demos
 
 
-def _use_demos(model, demos: list, data: dict, pretrain_epochs: int, algo: str) -> None:
-    """Seed the replay buffer with the demonstrations and behaviour-clone the actor on their
-    transitions ``data`` (:func:`agents.demos.to_transitions`)."""
-    from agents.demos import clone_actions, demo_labels, fill_replay_buffer
-
-    if algo in OFF_POLICY:
-        added = fill_replay_buffer(model, demos)
-        print(f"replay buffer seeded with {added} demonstration transitions", flush=True)
-    if pretrain_epochs > 0:
-        losses = clone_actions(model, data["observation"], demo_labels(data), epochs=pretrain_epochs)
-        print(f"policy pretrained for {pretrain_epochs} epochs (loss {losses[0]:.4f} -> {losses[-1]:.4f})", flush=True)
+# -- a session -----------------------------------------------------------------------------------
+def start_run(config: TrainConfig) -> Path:
+    """The run folder of the session: the one resumed, else a new one holding ``config.yml``."""
+    if config.resume is not None:
+        return config.resume
+    run = next_run_folder(config.log_folder, config.algo, config.env_id)
+    write_yaml(run / CONFIG, config.run_settings(), sort_keys=False)
+    return run
 
 
-def _demo_anchor(model, data: dict, hp: dict, seed: int, algo: str):
-    """The :class:`agents.finetune.DemoAnchor` the YAML asks for (``hold_actor_steps``,
-    ``bc_steps``) on the demonstrations' transitions ``data``, or None."""
-    hold, bc_steps = int(hp.get("hold_actor_steps", 0)), int(hp.get("bc_steps", 0))
-    if hold == 0 and bc_steps == 0:
-        return None
-    if algo not in OFF_POLICY:
-        raise ValueError(f"hold_actor_steps and bc_steps need an off-policy algorithm {OFF_POLICY}, not {algo!r}")
-    from agents.demos import BehaviourCloning, demo_labels
-    from agents.finetune import DemoAnchor
+class Experiment:
+    """One training session of a run folder, step by step: :meth:`setup`, :meth:`learn`,
+    :meth:`save`, :meth:`finish` (the last evaluation and the learning curve), :meth:`compare`;
+    :meth:`run` takes them in turn.
 
-    return DemoAnchor(BehaviourCloning(model, data["observation"], demo_labels(data)), hold, bc_steps,
-                      batch_size=int(hp.get("batch_size", 256)), seed=seed)
+    :param config: the session's settings
+    :param run: the run folder (:func:`start_run`)
+    """
+
+    def __init__(self, config: TrainConfig, run: Path):
+        self.config, self.run_folder = config, run
+        self.model_path = model_file(run, config.env_id)
+        self.env = None  # the training VecEnv
+        self.model = None
+        self.evaluator = None  # agents.callbacks.SuccessEval
+        self.callbacks: list = []
+        self.interrupted = False
+        self._start_steps = 0
+        self._learn_start = 0.0
+
+    # -- set-up --
+    def setup(self) -> None:
+        """Seed, make the environments and the model, use the demonstrations, build the callbacks."""
+        import torch
+        from stable_baselines3.common.utils import set_random_seed
+
+        from agents.callbacks import Checkpoint, SuccessEval  # imports SB3: not needed for --help
+
+        config = self.config
+        torch.set_num_threads(config.torch_threads)
+        set_random_seed(config.seed)
+        self.env = make_env(config.env_id, config.env_kwargs, config.n_envs, config.seed)
+        self.model = self._resumed_model() if config.resume else self._new_model()
+        self.callbacks = self._demo_callbacks()
+        self.evaluator = SuccessEval(self.run_folder, config.env_id, config.env_kwargs, config.eval_freq,
+                                     config.eval_episodes, config.seed)
+        self.callbacks += [self.evaluator, Checkpoint(self.run_folder, config.env_id, config.save_freq)]
+
+    def _new_model(self):
+        hp = algo_kwargs(self.config.hyperparams, self.env.action_space.shape[0])
+        policy = hp.pop("policy", "MultiInputPolicy")
+        return algo_class(self.config.algo)(policy, self.env, seed=self.config.seed, device="cpu", verbose=0,
+                                            tensorboard_log=str(self.run_folder / "tb"), **hp)
+
+    def _resumed_model(self):
+        if not self.model_path.exists():
+            raise FileNotFoundError(f"--resume: no model {str(self.model_path)!r} to continue")
+        model = algo_class(self.config.algo).load(str(self.model_path), env=self.env, device="cpu",
+                                                  tensorboard_log=str(self.run_folder / "tb"))
+        buffer = replay_buffer_file(self.model_path)
+        if buffer.exists() and self.config.algo in OFF_POLICY:
+            model.load_replay_buffer(str(buffer))
+        print(f"resuming {self.run_folder} at {model.num_timesteps} steps", flush=True)
+        return model
+
+    def _demo_callbacks(self) -> list:
+        """A new run's demonstrations seed the replay buffer and are cloned; the anchor (a resumed
+        run's too) holds and anchors the actor to them. :return: the anchor callback, if any"""
+        config = self.config
+        if not config.demos or not (config.anchored or not config.resume):  # a resumed run needs only the anchor
+            return []
+        from agents.dataset import to_transitions
+
+        start = time.perf_counter()
+        demos = _load_or_record_demos(config.demos, config.env_kwargs)
+        data = to_transitions(demos)  # once, for the cloning and the anchor
+        if not config.resume:
+            self._seed_and_clone(demos, data)
+        callbacks = [self._anchor(data)] if config.anchored else []
+        if not config.resume:
+            write_yaml(self.run_folder / "demos_timing.yml",
+                       {"wall_seconds": round(time.perf_counter() - start, 1),
+                        "what": "recording (if the dataset was missing), replay-buffer seeding and cloning"})
+        return callbacks
+
+    def _seed_and_clone(self, demos: list, data: dict) -> None:
+        """Seed the replay buffer with the demonstrations and behaviour-clone the actor on their
+        transitions ``data`` (:func:`agents.dataset.to_transitions`)."""
+        from agents.cloning import clone_actions, demo_labels, fill_replay_buffer
+
+        if self.config.algo in OFF_POLICY:
+            added = fill_replay_buffer(self.model, demos)
+            print(f"replay buffer seeded with {added} demonstration transitions", flush=True)
+        epochs = self.config.pretrain_epochs
+        if epochs > 0:
+            losses = clone_actions(self.model, data["observation"], demo_labels(data), epochs=epochs)
+            print(f"policy pretrained for {epochs} epochs (loss {losses[0]:.4f} -> {losses[-1]:.4f})", flush=True)
+
+    def _anchor(self, data: dict):
+        """The :class:`agents.finetune.DemoAnchor` the YAML asks for on the demonstrations' transitions."""
+        from agents.cloning import BehaviourCloning, demo_labels
+        from agents.finetune import DemoAnchor
+
+        return DemoAnchor(BehaviourCloning(self.model, data["observation"], demo_labels(data)),
+                          self.config.hold_actor_steps, self.config.bc_steps,
+                          batch_size=int(self.config.hyperparams.get("batch_size", 256)), seed=self.config.seed)
+
+    # -- learning and saving --
+    def learn(self) -> bool:
+        """Train up to ``n_timesteps``; Ctrl-C or SIGTERM stops it cleanly. :return: whether it was interrupted"""
+        model = self.model
+        self._start_steps = model.num_timesteps
+        remaining = self.config.n_timesteps - model.num_timesteps
+        self._learn_start = time.perf_counter()
+        previous = signal.getsignal(signal.SIGTERM)
+        signal.signal(signal.SIGTERM, signal.default_int_handler)  # a kill saves like Ctrl-C
+        try:
+            if remaining > 0:
+                model.learn(remaining, callback=self.callbacks, reset_num_timesteps=self.config.resume is None,
+                            progress_bar=self.config.progress, tb_log_name="tb")
+        except KeyboardInterrupt:
+            self.interrupted = True
+            print(f"\ninterrupted at {model.num_timesteps} steps: saving", flush=True)
+        finally:
+            signal.signal(signal.SIGTERM, previous)
+        return self.interrupted
+
+    def save(self) -> None:
+        """The model and replay buffer, ``progress.yml`` and this session's ``timing.yml``."""
+        model = self.model
+        save_model(model, self.model_path)
+        write_progress(self.run_folder, model.num_timesteps)
+        wall = time.perf_counter() - self._learn_start
+        steps = max(model.num_timesteps - self._start_steps, 0)
+        write_yaml(self.run_folder / "timing.yml",
+                   {"num_timesteps": int(model.num_timesteps), "wall_seconds_this_session": round(wall, 1),
+                    "steps_per_second": round(steps / max(wall, 1e-9), 1)})
+        print(f"saved {self.model_path} ({model.num_timesteps} steps, {wall:.0f} s)", flush=True)
+
+    def close_training_env(self) -> None:
+        if self.env is not None:
+            self.env.close()
+            self.env = None
+
+    # -- after training --
+    def finish(self) -> None:
+        """The last point of the curve (unless interrupted, or already there) and ``learning_curve.png``."""
+        evaluator, model = self.evaluator, self.model
+        try:
+            if not self.interrupted and (not evaluator.timesteps or evaluator.timesteps[-1] != model.num_timesteps):
+                evaluator.init_callback(model)
+                evaluator.num_timesteps = model.num_timesteps
+                evaluator.evaluate()
+        finally:
+            self.close_evaluator()
+        if (self.run_folder / EVALUATIONS).exists():
+            self._learning_curve()
+
+    def close_evaluator(self) -> None:
+        if self.evaluator is not None:
+            self.evaluator.close()
+            self.evaluator = None
+
+    def _learning_curve(self) -> None:
+        from jenga_gym.plots import plot_learning_curve
+
+        with np.load(self.run_folder / EVALUATIONS) as data:
+            fig = plot_learning_curve({self.run_folder.parent.name.upper(): (data["timesteps"], data["successes"])})
+        atomic_write(self.run_folder / "learning_curve.png", lambda tmp: fig.savefig(tmp, dpi=100))
+
+    def compare(self) -> None:
+        """The closing comparison of the saved model with the scripted expert, into ``comparison/``."""
+        from agents.evaluate import evaluate, print_table, summarize, write_outputs
+
+        config, episodes = self.config, self.config.final_eval_episodes
+        print(f"evaluating the learned policy beside the scripted expert on {episodes} seeds", flush=True)
+        results = evaluate([str(self.model_path), "scripted"], config.env_kwargs, episodes, seed=config.eval_seed,
+                           env_id=config.env_id, progress=config.progress)
+        summary = summarize(results)
+        print_table(summary, title=f"{config.algo.upper()} vs scripted, {episodes} episodes")
+        write_outputs(summary, results, self.run_folder / "comparison",
+                      {"env": config.env_id, "env_kwargs": config.env_kwargs, "episodes": episodes,
+                       "seed": config.eval_seed})
+
+    def run(self) -> Path:
+        """Every step in turn (no comparison after an interrupt). :return: the run folder"""
+        try:
+            try:
+                self.setup()
+                self.learn()
+                self.save()
+            finally:
+                self.close_training_env()
+            self.finish()
+        finally:
+            self.close_evaluator()
+        if not self.interrupted and self.config.final_eval_episodes > 0:
+            self.compare()
+        return self.run_folder
 
 
-def _learning_curve(run: Path) -> None:
-    from jenga_gym.plots import plot_learning_curve
-
-    data = np.load(run / "evaluations.npz")
-    fig = plot_learning_curve({run.parent.name.upper(): (data["timesteps"], data["successes"])})
-    atomic_write(run / "learning_curve.png", lambda tmp: fig.savefig(tmp, dpi=100))
+def train(config: TrainConfig) -> Path:
+    """A training session as ``config`` says. :return: the run folder"""
+    return Experiment(config, start_run(config)).run()
 
 
-def _final_comparison(run: Path, model_path: Path, args: argparse.Namespace, env_kwargs: dict) -> None:
-    from agents.evaluate import evaluate, print_table, summarize, write_outputs
-
-    print(f"evaluating the learned policy beside the scripted expert on {args.final_eval_episodes} seeds", flush=True)
-    results = evaluate([str(model_path), "scripted"], env_kwargs, args.final_eval_episodes, seed=args.eval_seed,
-                       env_id=args.env, progress=not args.no_progress)
-    summary = summarize(results)
-    print_table(summary, title=f"{args.algo.upper()} vs scripted, {args.final_eval_episodes} episodes")
-    write_outputs(summary, results, run / "comparison",
-                  {"env": args.env, "env_kwargs": env_kwargs, "episodes": args.final_eval_episodes, "seed": args.eval_seed})
-
-
+# -- command line --------------------------------------------------------------------------------
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="train.py", description="Train an SB3 agent on JengaTower-v0.")
     parser.add_argument("--algo", choices=list(ALGOS), default="sac", help="algorithm (default sac)")
@@ -381,11 +524,15 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("-n", "--n-timesteps", type=int, help="training steps (default: the YAML's)")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--n-envs", type=int, help="parallel environments (subprocesses when > 1)")
-    parser.add_argument("-conf", "--hyperparams", help="YAML file (default hyperparams/<algo>.yml)")
-    parser.add_argument("--demos", help="demonstrations (from python -m agents.demos) to seed the replay buffer and pretrain")
-    parser.add_argument("--pretrain-epochs", type=int, help="behaviour-cloning epochs on --demos (default: the YAML's, else 0)")
+    parser.add_argument("-conf", "--hyperparams",
+                        help="YAML file (default hyperparams/<algo>.yml: ./hyperparams/, else the shipped one)")
+    parser.add_argument("--demos",
+                        help="demonstrations (from python -m agents.demos) to seed the replay buffer and pretrain")
+    parser.add_argument("--pretrain-epochs", type=int,
+                        help="behaviour-cloning epochs on --demos (default: the YAML's, else 0)")
     parser.add_argument("--eval-freq", type=int, default=10_000, help="evaluate every N steps (0: never)")
-    parser.add_argument("--eval-episodes", type=int, help="episodes per periodic evaluation (default: the YAML's, else 20)")
+    parser.add_argument("--eval-episodes", type=int,
+                        help="episodes per periodic evaluation (default: the YAML's, else 20)")
     parser.add_argument("--save-freq", type=int, default=10_000, help="checkpoint every N steps (0: never)")
     parser.add_argument("-f", "--log-folder", default="logs", help="runs go to <folder>/<algo>/<env>_<n>/")
     parser.add_argument("--resume", help="a run folder (or its model .zip) to continue")
@@ -396,7 +543,8 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def main(argv: list[str] | None = None) -> Path:
+def train_from_argv(argv: list[str] | None = None) -> Path:
+    """Train as the command line ``argv`` says (bad flags exit with 2). :return: the run folder"""
     parser = build_parser()
     args = parser.parse_args(argv)
     for name in ("n_timesteps", "n_envs"):
@@ -409,6 +557,12 @@ def main(argv: list[str] | None = None) -> Path:
     if args.demos and not Path(args.demos).exists():
         parser.error(f"--demos {args.demos!r} does not exist")
     try:
-        return train(args)
+        return train(TrainConfig.from_args(args))
     except (ValueError, FileNotFoundError) as exc:
         parser.exit(2, f"error: {exc}\n")
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python train.py`` / ``jenga-train``. :return: the exit code, 0 (bad arguments exit with 2)"""
+    train_from_argv(argv)
+    return 0

@@ -29,62 +29,27 @@ Measured in one run (absolute rates drift with machine load: compare the ratios)
 from __future__ import annotations
 
 import argparse
-import contextlib
-import ctypes
-import importlib.metadata
-import os
-import platform
 import statistics
 import sys
 import time
-from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run from a checkout without installing
-
-
-def _libc_fflush() -> None:
-    try:
-        ctypes.CDLL(None).fflush(None)
-    except (OSError, AttributeError):
-        pass
-
-
-@contextlib.contextmanager
-def quiet_stdout():
-    """Silence C-level prints on fds 1 and 2 (PyBullet's build banner on stderr, panda-gym's connect
-    options on stdout) around imports and ``gym.make``; Python exceptions still show afterwards."""
-    sys.stdout.flush()
-    sys.stderr.flush()
-    saved = (os.dup(1), os.dup(2))
-    devnull = os.open(os.devnull, os.O_WRONLY)
-    try:
-        os.dup2(devnull, 1)
-        os.dup2(devnull, 2)
-        yield
-    finally:
-        sys.stdout.flush()
-        sys.stderr.flush()
-        _libc_fflush()  # C stdio buffers (a pipe is fully buffered) must empty while the fds point to /dev/null
-        os.dup2(saved[0], 1)
-        os.dup2(saved[1], 2)
-        for fd in (*saved, devnull):
-            os.close(fd)
-
+from common import load_avg, machine_info, quiet_stdout  # also puts the checkout on sys.path
 
 with quiet_stdout():
     import gymnasium as gym
-    import numpy as np
     import pybullet  # noqa: F401  (its banner goes to fd 1 on import)
 
-    import jenga_gym  # noqa: F401  (registers JengaTower-v0)
+    import jenga_gym  # registers JengaTower-v0
     from agents.scripted import ScriptedExpert
-    from jenga_gym.sim.config import PhysicsConfig
+    from jenga_gym.sim import PhysicsConfig
 
     try:
         import panda_gym  # noqa: F401  (registers the Panda envs)
     except ImportError:
         panda_gym = None
 
+ENV_ID = jenga_gym.ENV_ID
+PACKAGES = ("numpy", "pybullet", "gymnasium", "panda-gym")  # versions on the report's first line
 ACTION_MODES = ("cartesian", "joint")
 PRESETS = ("fast", "full")
 PRESET_TRADES = {
@@ -95,30 +60,6 @@ PRESET_TRADES = {
     "full": "every block dynamic all the time: slowest, most faithful (a hard knock on the top also "
             "moves the lower layers at once)",
 }
-
-
-def version(dist: str) -> str:
-    try:
-        return importlib.metadata.version(dist)
-    except importlib.metadata.PackageNotFoundError:
-        return "not installed"
-
-
-def load_avg() -> str:
-    return " ".join(f"{v:.2f}" for v in os.getloadavg()) if hasattr(os, "getloadavg") else "n/a"
-
-
-def machine_info() -> str:
-    try:
-        cores = len(os.sched_getaffinity(0))
-    except AttributeError:
-        cores = os.cpu_count()
-    return (
-        f"python {platform.python_version()} | numpy {np.__version__} | pybullet {version('pybullet')} | "
-        f"gymnasium {gym.__version__} | panda-gym {version('panda-gym')} | {cores} usable cores of "
-        f"{os.cpu_count()} | {platform.machine()} {platform.system()} {platform.release()} | "
-        f"load avg {load_avg()}"
-    )
 
 
 class Config:
@@ -187,7 +128,8 @@ def rotated(items: list, k: int) -> list:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=1000, help="env steps per measurement (default 1000)")
-    ap.add_argument("--repeat", type=int, default=3, help="rounds; rates are medians over them (default 3, as DESIGN.md section 6)")
+    ap.add_argument("--repeat", type=int, default=3,
+                    help="rounds; rates are medians over them (default 3, as DESIGN.md section 6)")
     ap.add_argument("--seed", type=int, default=0, help="reset / action-space seed (default 0)")
     ap.add_argument("--skip-panda", action="store_true", help="leave out the panda-gym baseline")
     ap.add_argument("--tower-steps", type=int, default=600,
@@ -197,7 +139,7 @@ def main(argv: list[str] | None = None) -> int:
     if min(args.steps, args.repeat, args.tower_steps, args.resets) < 1:
         ap.error("--steps, --repeat, --tower-steps and --resets must be >= 1")
     t_start = time.perf_counter()
-    print(machine_info())
+    print(machine_info(PACKAGES))
     use_panda = panda_gym is not None and not args.skip_panda
     if panda_gym is None and not args.skip_panda:
         print("panda_gym not importable (pip install -e '.[bench]'): no baseline")
@@ -208,7 +150,7 @@ def main(argv: list[str] | None = None) -> int:
         for policy in ("random", "expert"):
             configs.append(Config(
                 f"Jenga {mode} {policy}",
-                lambda mode=mode: gym.make("JengaTower-v0", start_layers="random", action_mode=mode),
+                lambda mode=mode: gym.make(ENV_ID, start_layers="random", action_mode=mode),
                 policy, args.seed, mode,
             ))
     panda = None
@@ -230,7 +172,7 @@ def main(argv: list[str] | None = None) -> int:
 
     # Reset alone.
     reset_rows = []
-    for mode, c in zip(ACTION_MODES, configs[::2]):
+    for mode, c in zip(ACTION_MODES, configs[: 2 * len(ACTION_MODES) : 2], strict=True):  # the random-action ones
         rand = c.time_resets(args.resets)
         lo = c.time_resets(max(3, args.resets // 3), {"start_layers": 0})
         hi = c.time_resets(max(3, args.resets // 3), {"start_layers": 17})
@@ -242,7 +184,7 @@ def main(argv: list[str] | None = None) -> int:
     tower = {}
     for preset in PRESETS:
         with quiet_stdout():
-            tower[preset] = {"env": gym.make("JengaTower-v0", blocks_per_episode=3, start_layers=17, physics=preset),
+            tower[preset] = {"env": gym.make(ENV_ID, blocks_per_episode=3, start_layers=17, physics=preset),
                              "ratio": [], "rate": [], "wall": [], "sim": [], "steps": [], "placed": [], "ok": []}
     expert = ScriptedExpert("cartesian")
     for r in range(args.repeat):
@@ -278,7 +220,7 @@ def main(argv: list[str] | None = None) -> int:
     print("-" * len(header))
     for c in configs:
         if panda is not None and c is not panda:
-            ratio = f"{med([a / b for a, b in zip(c.rates, panda.rates)]):>7.2f}x"
+            ratio = f"{med([a / b for a, b in zip(c.rates, panda.rates, strict=True)]):>7.2f}x"
         elif c is panda:
             ratio = f"{'1.00x':>8}"
         else:
@@ -300,7 +242,8 @@ def main(argv: list[str] | None = None) -> int:
             line += f" | 0 layers {1e3 * med(lo):6.1f} | 17 layers (51 blocks) {1e3 * med(hi):6.1f}"
         print(line)
     if panda is not None:
-        worst = min((med([a / b for a, b in zip(c.rates, panda.rates)]), c.label) for c in configs if c is not panda)
+        worst = min((med([a / b for a, b in zip(c.rates, panda.rates, strict=True)]), c.label)
+                    for c in configs if c is not panda)
         print(f"aim: every JengaTower rate >= 1.0x panda-gym: lowest {worst[0]:.2f}x ({worst[1]}) "
               f"{'met' if worst[0] >= 1.0 else 'NOT met'}")
 
@@ -322,7 +265,8 @@ def main(argv: list[str] | None = None) -> int:
               f"{cfg.substeps} substeps per env step, dynamic_layers {cfg.dynamic_layers}, free_air_iterations "
               f"{cfg.free_air_iterations}, sleeping {cfg.sleeping}: "
               f"{PRESET_TRADES[preset]}")
-    print("  ok: all 3 placed, no collapse and the finished tower stood 2 s (is_success); sim s includes that stand test")
+    print("  ok: all 3 placed, no collapse and the finished tower stood 2 s (is_success); "
+          "sim s includes that stand test")
 
     for c in configs:
         c.env.close()

@@ -26,16 +26,17 @@ absolute rates drift with machine load.
 from __future__ import annotations
 
 import argparse
-import importlib.metadata
 import math
-import os
-import platform
 import statistics
 import sys
 import time
 
+from common import machine_info, quiet_stdout  # also puts the checkout on sys.path
+
+with quiet_stdout():
+    import pybullet as p  # its build banner goes to fd 1 on import
+
 import numpy as np
-import pybullet as p
 
 from jenga_gym.kinematics import (
     ArmSpec,
@@ -45,30 +46,16 @@ from jenga_gym.kinematics import (
     tool_yaw,
     within_limits,
 )
-from jenga_gym.urdf import arm_urdf, urdf_file
+from jenga_gym.sim.arm import TOOL_LINK_INDEX  # the `tool` link = DH frame E
+from jenga_gym.urdf import TOOL_LINK, arm_urdf, urdf_file
 
-TOOL_LINK_INDEX = 5  # the `tool` link = DH frame E
+PACKAGES = ("numpy", "pybullet")  # versions on the report's first line
 BOX_LO = np.array([-0.3, 0.2, 0.0])
 BOX_HI = np.array([0.15, 0.4, 0.3])
 PYBULLET_SETTINGS = (
     ("default", {}),  # maxNumIterations 20, residualThreshold 1e-4 (PyBullet's defaults)
     ("iter100/1e-10", {"maxNumIterations": 100, "residualThreshold": 1e-10}),
 )
-
-
-def machine_info() -> str:
-    try:
-        cores = len(os.sched_getaffinity(0))
-    except AttributeError:
-        cores = os.cpu_count()
-    load = ""
-    if hasattr(os, "getloadavg"):
-        load = " | load avg " + " ".join(f"{v:.2f}" for v in os.getloadavg())
-    return (
-        f"python {platform.python_version()} ({platform.python_implementation()}) | numpy {np.__version__} | "
-        f"pybullet {importlib.metadata.version('pybullet')} | {cores} usable cores of {os.cpu_count()} | "
-        f"{platform.machine()} {platform.system()} {platform.release()}{load}"
-    )
 
 
 def make_targets(n: int, seed: int, spec: ArmSpec) -> tuple[np.ndarray, np.ndarray, int]:
@@ -79,7 +66,7 @@ def make_targets(n: int, seed: int, spec: ArmSpec) -> tuple[np.ndarray, np.ndarr
         m = max(1024, 2 * (n - len(pos)))
         cand = rng.uniform(BOX_LO, BOX_HI, size=(m, 3))
         cyaw = rng.uniform(-math.pi, math.pi, size=m)
-        for c, y in zip(cand.tolist(), cyaw.tolist()):
+        for c, y in zip(cand.tolist(), cyaw.tolist(), strict=True):
             drawn += 1
             try:
                 inverse_kinematics(tuple(c), y, spec=spec)
@@ -133,7 +120,7 @@ def main(argv: list[str] | None = None) -> None:
     spec = ArmSpec()
     t_start = time.perf_counter()
 
-    print(machine_info())
+    print(machine_info(PACKAGES))
     pos, yaw, drawn = make_targets(args.n, args.seed, spec)
     n = len(pos)
     print(
@@ -144,7 +131,7 @@ def main(argv: list[str] | None = None) -> None:
     # 1. Analytic, one call at a time.
     singles = [tuple(c) for c in pos.tolist()]
     yaws = yaw.tolist()
-    pairs = list(zip(singles, yaws))
+    pairs = list(zip(singles, yaws, strict=True))
     ik = inverse_kinematics
 
     def single_loop():
@@ -170,10 +157,10 @@ def main(argv: list[str] | None = None) -> None:
     try:
         body = p.loadURDF(str(urdf_file(arm_urdf(spec))), useFixedBase=True, physicsClientId=client)
         n_joints = p.getNumJoints(body, physicsClientId=client)
-        assert p.getJointInfo(body, TOOL_LINK_INDEX, physicsClientId=client)[12].decode() == "tool"
+        assert p.getJointInfo(body, TOOL_LINK_INDEX, physicsClientId=client)[12].decode() == TOOL_LINK
         lower, upper = list(spec.q_min), list(spec.q_max)
-        ranges = [hi - lo for lo, hi in zip(lower, upper)]
-        rest = [0.5 * (lo + hi) for lo, hi in zip(lower, upper)]
+        ranges = [hi - lo for lo, hi in zip(lower, upper, strict=True)]
+        rest = [0.5 * (lo + hi) for lo, hi in zip(lower, upper, strict=True)]
         for j in range(5):
             p.resetJointState(body, j, rest[j], physicsClientId=client)
         # Sanity check: PyBullet's tool frame at an analytic solution equals forward_kinematics.
@@ -184,14 +171,15 @@ def main(argv: list[str] | None = None) -> None:
         for j in range(5):
             p.resetJointState(body, j, rest[j], physicsClientId=client)
 
-        pb_targets = [(tuple(c), p.getQuaternionFromEuler((0.0, 0.0, float(h)))) for c, h in zip(pos[:m].tolist(), psi[:m])]
+        pb_targets = [(tuple(c), p.getQuaternionFromEuler((0.0, 0.0, float(h))))
+                      for c, h in zip(pos[:m].tolist(), psi[:m], strict=True)]
         calc = p.calculateInverseKinematics
         pb_rows = []
         for label, extra in PYBULLET_SETTINGS:
             kwargs = dict(lowerLimits=lower, upperLimits=upper, jointRanges=ranges, restPoses=rest,
                           physicsClientId=client, **extra)
 
-            def pb_loop():
+            def pb_loop(kwargs=kwargs):
                 out = []
                 for c, quat in pb_targets:
                     out.append(calc(body, TOOL_LINK_INDEX, c, quat, **kwargs))
@@ -222,7 +210,8 @@ def main(argv: list[str] | None = None) -> None:
     print("PyBullet settings: lowerLimits/upperLimits = ArmSpec limits, jointRanges = upper - lower, "
           "restPoses = middle of the limits (also the start state), targetOrientation = Rz(tool_yaw(q_analytic))")
     for label, extra, *_ in pb_rows:
-        desc = ", ".join(f"{k}={v:g}" for k, v in extra.items()) or "maxNumIterations=20, residualThreshold=1e-4 (PyBullet defaults)"
+        desc = (", ".join(f"{k}={v:g}" for k, v in extra.items())
+                or "maxNumIterations=20, residualThreshold=1e-4 (PyBullet defaults)")
         print(f"  PyBullet {label}: {desc}")
     print()
     header = (f"{'method':<28} {'targets':>7} {'solves/s':>11} {'(best)':>11} {'x PB dflt':>9} "

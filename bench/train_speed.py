@@ -15,21 +15,16 @@ from __future__ import annotations
 
 import argparse
 import statistics
-import sys
 import time
-from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run from a checkout without installing
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-from env_speed import machine_info, quiet_stdout  # noqa: E402
+from common import load_avg, machine_info, quiet_stdout  # also puts the checkout on sys.path
 
 with quiet_stdout():
     import gymnasium as gym
     import torch
     from stable_baselines3 import SAC, HerReplayBuffer
 
-    import jenga_gym  # noqa: F401  (registers JengaTower-v0)
+    import jenga_gym  # registers JengaTower-v0
     from agents.training import algo_kwargs, load_hyperparams
 
     try:
@@ -37,6 +32,8 @@ with quiet_stdout():
     except ImportError:
         panda_gym = None
 
+ENV_ID = jenga_gym.ENV_ID
+PACKAGES = ("numpy", "pybullet", "gymnasium", "stable-baselines3", "torch", "panda-gym")  # on the first line
 _LEARNING_STARTS = 500  # steps of random actions before the clock starts (both models)
 
 
@@ -44,9 +41,9 @@ def make_model(env_id: str, seed: int, **env_kwargs) -> SAC:
     """SAC + HER as ``hyperparams/sac.yml`` trains JengaTower-v0; panda gets the same settings
     with the default features extractor (``agents.features.JengaFeatures`` reads Jenga's
     observation layout only)."""
-    hp = algo_kwargs(load_hyperparams("sac", "JengaTower-v0"), n_actions=1)
+    hp = algo_kwargs(load_hyperparams("sac", ENV_ID), n_actions=1)
     policy_kwargs = dict(hp.get("policy_kwargs") or {})
-    if not env_id.startswith("JengaTower"):
+    if env_id != ENV_ID:
         policy_kwargs.pop("features_extractor_class", None)
     with quiet_stdout():
         env = gym.make(env_id, **env_kwargs)
@@ -77,8 +74,8 @@ def main(argv: list[str] | None = None) -> None:
     if panda_gym is None and not args.skip_panda:
         print("panda-gym is not installed (pip install -e '.[bench]'): baseline left out")
     torch.set_num_threads(1)
-    print(machine_info())
-    models = {"JengaTower-v0 (cartesian)": make_model("JengaTower-v0", args.seed, action_mode="cartesian")}
+    print(machine_info(PACKAGES))
+    models = {f"{ENV_ID} (cartesian)": make_model(ENV_ID, args.seed, action_mode="cartesian")}
     if use_panda:
         models["PandaPickAndPlace-v3 (ee)"] = make_model("PandaPickAndPlace-v3", args.seed)
     for model in models.values():  # fill learning_starts outside the clock
@@ -96,9 +93,9 @@ def main(argv: list[str] | None = None) -> None:
     for label, values in rates.items():
         line = f"  {label:28s} {statistics.median(values):7.1f} env steps/s"
         if panda and label.startswith("Jenga"):
-            line += f"   {statistics.median(a / b for a, b in zip(values, panda)):.2f} x panda"
+            line += f"   {statistics.median(a / b for a, b in zip(values, panda, strict=True)):.2f} x panda"
         print(line)
-    print(f"load avg after: {machine_info().rsplit('load avg ', 1)[1]}")
+    print(f"load avg after: {load_avg()}")
 
 
 if __name__ == "__main__":

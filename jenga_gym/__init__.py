@@ -4,18 +4,20 @@ Importing the package registers ``JengaTower-v0`` (without importing PyBullet);
 ``gymnasium.make("jenga_gym:JengaTower-v0")`` imports the package for you.
 """
 
+__all__ = ["ENV_ID", "register_envs", "__version__"]
+
 __version__ = "0.1.0"
 
-ENV_ID = "JengaTower-v0"
+ENV_ID = "JengaTower-v0"  # the environment's Gymnasium id
 
 
 def register_envs() -> None:
-    """Register ``JengaTower-v0`` with Gymnasium."""
+    """Register ``ENV_ID`` with Gymnasium (once; a second call does nothing)."""
     import gymnasium
 
     if ENV_ID not in gymnasium.registry:
-        # No fixed TimeLimit: the environment truncates itself after 200 steps per block,
-        # so the limit scales with blocks_per_episode.
+        # No fixed TimeLimit: the environment truncates itself after steps_per_block (200 by
+        # default) steps per block, so the limit scales with blocks_per_episode.
         gymnasium.register(id=ENV_ID, entry_point="jenga_gym.envs.jenga_tower:JengaTowerEnv")
 
 

@@ -39,7 +39,9 @@ __all__ = [
     "inverse_kinematics",
     "within_limits",
     "tool_yaw",
+    "frame_yaw",
     "fold_yaw",
+    "q5_for_heading",
 ]
 
 JOINT_NAMES = ("q1", "q2", "q3", "q4", "q5")
@@ -102,7 +104,7 @@ class ArmSpec:
             if len(value) != N_JOINTS or not all(math.isfinite(v) for v in value):
                 raise ValueError(f"ArmSpec.{name} must be 5 finite numbers, got {getattr(self, name)!r}")
             object.__setattr__(self, name, value)
-        for i, (lo, hi) in enumerate(zip(self.q_min, self.q_max)):
+        for i, (lo, hi) in enumerate(zip(self.q_min, self.q_max, strict=True)):
             if not lo < hi:
                 raise ValueError(
                     f"ArmSpec joint {JOINT_NAMES[i]}: q_min {math.degrees(lo):.3f} deg must be below "
@@ -117,13 +119,13 @@ class ArmSpec:
             if not all(v > 0 for v in getattr(self, name)):
                 raise ValueError(f"ArmSpec.{name} must all be > 0, got {getattr(self, name)!r}")
         # Derived constants of the single-target IK, which is timed in microseconds.
-        bounds = tuple(b for lo, hi in zip(self.q_min, self.q_max) for b in (lo - _TOL, hi + _TOL))
+        bounds = tuple(b for lo, hi in zip(self.q_min, self.q_max, strict=True) for b in (lo - _TOL, hi + _TOL))
         object.__setattr__(self, "_ik_bounds", bounds)
         object.__setattr__(self, "_ik_consts", (
             self.d4 + self.d5 - self.d1, self.d2 * self.d2 + self.d3 * self.d3, 2.0 * self.d2 * self.d3))
 
     @classmethod
-    def table2(cls) -> "ArmSpec":
+    def table2(cls) -> ArmSpec:
         """The variant with the joint limits printed in the report's Table 2 (q3, q4 down to -150 deg)."""
         return cls(q_min=_deg((-90, 0, -150, -150, -90)), q_max=_deg((90, 120, -15, -15, 90)))
 
@@ -231,12 +233,48 @@ def _wrap_pi(angle):
 
 def tool_yaw(q) -> np.ndarray:
     """Heading of the top-down tool's x axis about the vertical, ``psi = 90 deg + q1 - q5``,
-    wrapped to [-pi, pi). Exact when ``q2 + q3 + q4 = -90 deg`` (tool pointing down).
+    wrapped to [-pi, pi). Exact when ``q2 + q3 + q4 = -90 deg`` (tool pointing down); for any
+    other pose use :func:`frame_yaw` of its forward kinematics.
 
     :param q: joint angles, shape (..., 5) (rad)
     """
     q = _as_joint_array(q)
     return _wrap_pi(np.pi / 2 + q[..., 0] - q[..., 4])
+
+
+def frame_yaw(transform) -> float | np.ndarray:
+    """Heading about the vertical of a frame's x axis, ``atan2(R[1, 0], R[0, 0])``, in [-pi, pi].
+
+    Unlike :func:`tool_yaw` it holds for any pose, tilted or not (it is the heading of the x axis
+    projected on the table).
+
+    :param transform: homogeneous transform(s) or rotation matrices, shape (..., 4, 4) or (..., 3, 3)
+    :return: a float for one transform (``math.atan2``: the environment's per-step path), else an
+        array of shape (...) (``numpy.arctan2``, which may differ from it in the last bit) (rad)
+    """
+    T = np.asarray(transform, dtype=float)
+    if T.ndim < 2 or T.shape[-2:] not in ((4, 4), (3, 3)):
+        raise ValueError(f"frame_yaw needs transforms of shape (..., 4, 4) or (..., 3, 3), got shape {T.shape}")
+    if T.ndim == 2:
+        return _atan2(float(T[1, 0]), float(T[0, 0]))
+    return np.arctan2(T[..., 1, 0], T[..., 0, 0])
+
+
+def q5_for_heading(q1: float, yaw: float, spec: ArmSpec | None = None) -> float:
+    """The q5 that turns the top-down tool to heading ``yaw`` at base angle ``q1``, clipped to q5's limits.
+
+    ``q5 = 90 deg + q1 - yaw`` wrapped to [-pi, pi] and not folded by a half turn: the heading is
+    the tool's own (a caller that may use a block's symmetry folds ``yaw`` itself). A heading that
+    needs q5 beyond a limit gets the limit, so the tool turns as far as it can.
+
+    :param q1: base joint angle (rad)
+    :param yaw: wanted tool heading about the vertical (rad)
+    :param spec: the arm; default ``ArmSpec()``
+    :return: q5 (rad)
+    """
+    s = spec or DEFAULT_SPEC
+    q5 = _remainder(_HALF_PI + q1 - yaw, _TWO_PI)
+    return min(max(q5, s.q_min[4]), s.q_max[4])
 
 
 def within_limits(q, spec: ArmSpec | None = None, tol: float = _TOL) -> np.ndarray | bool:

@@ -6,7 +6,9 @@
 * :func:`plot_arm_3d` / :func:`plot_vertex_arms` - the arm drawn from its DH frames
   (``robot_3dplot.m``, the report's figures 13-20);
 * :func:`save_figures` - every figure as PNG into a folder (used by ``python -m jenga_gym.report
-  --plots DIR``).
+  --plots DIR``);
+* :func:`plot_learning_curve` - evaluation success rate against training steps with Wilson
+  bands (used by ``python -m agents.curves``).
 
 Figures are built on :class:`matplotlib.figure.Figure` directly and rendered by the Agg
 backend, so nothing needs a screen and pyplot's global state is never touched.
@@ -16,8 +18,8 @@ from __future__ import annotations
 
 import io
 import math
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 import numpy as np
 from matplotlib.axes import Axes
@@ -25,11 +27,12 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch, Rectangle
 from matplotlib.ticker import MaxNLocator
-from PIL import Image
 from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers the "3d" projection)
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+from PIL import Image
 
 from jenga_gym.kinematics import ArmSpec, chain_frames, forward_kinematics, inverse_kinematics
+from jenga_gym.stats import wilson_interval
 from jenga_gym.tower import TowerLayout
 
 __all__ = [
@@ -40,6 +43,7 @@ __all__ = [
     "arm_view_limits",
     "tower_vertices",
     "save_figures",
+    "plot_learning_curve",
 ]
 
 _FULL_COLOR = "0.78"  # light grey: every reachable tool position
@@ -136,7 +140,8 @@ def _fill(ax: Axes, u: np.ndarray, v: np.ndarray, color, cell: float, alpha: flo
     U, V, mask = _occupancy(u, v, cell)
     # A 3 x 3 box average before contouring at 0.5 rounds the cell staircase off the boundary.
     pad = np.pad(mask.astype(float), 1)
-    smooth = sum(pad[1 + i : pad.shape[0] - 1 + i, 1 + j : pad.shape[1] - 1 + j] for i in (-1, 0, 1) for j in (-1, 0, 1)) / 9
+    rows, cols = pad.shape
+    smooth = sum(pad[1 + i : rows - 1 + i, 1 + j : cols - 1 + j] for i in (-1, 0, 1) for j in (-1, 0, 1)) / 9
     ax.contourf(U, V, smooth, levels=[0.5, 1.5], colors=[color], alpha=alpha)
 
 
@@ -221,10 +226,8 @@ def plot_workspace(
     ]
     fig.legend(handles=handles, loc="lower center", ncol=3, fontsize=9, frameon=False)
     lim = np.degrees(np.array([s.q_min, s.q_max]))
-    fig.suptitle(
-        "Reachable workspace: q1 %g..%g, q2 %g..%g, q3 %g..%g, q4 %g..%g deg; d1..d5 = %s m"
-        % (*lim[:, 0], *lim[:, 1], *lim[:, 2], *lim[:, 3], ", ".join(f"{d:g}" for d in s.lengths))
-    )
+    ranges = ", ".join(f"q{i + 1} {lim[0, i]:g}..{lim[1, i]:g}" for i in range(4))
+    fig.suptitle(f"Reachable workspace: {ranges} deg; d1..d5 = {', '.join(f'{d:g}' for d in s.lengths)} m")
     fig.tight_layout(rect=(0, 0.1, 1, 1))
     return fig
 
@@ -270,7 +273,7 @@ def arm_view_limits(
     lo[2] = min(lo[2], 0.0)
     grow = np.maximum(min_span - (hi - lo), 0.0) / 2
     lo, hi = lo - grow, hi + grow
-    return tuple((float(a), float(b)) for a, b in zip(lo, hi))  # type: ignore[return-value]
+    return tuple((float(a), float(b)) for a, b in zip(lo, hi, strict=True))  # type: ignore[return-value]
 
 
 def plot_arm_3d(
@@ -335,7 +338,8 @@ def plot_arm_3d(
     for k, color in enumerate(("r", "g", "b")):
         ax.quiver(*tip, *(axis_length * R[:, k]), color=color, lw=1.5, arrow_length_ratio=0.3, zorder=5)
     if target is not None:
-        ax.scatter(*np.asarray(target, dtype=float), color="m", marker="x", s=70, linewidths=2, depthshade=False, zorder=6)
+        ax.scatter(*np.asarray(target, dtype=float), color="m", marker="x", s=70, linewidths=2, depthshade=False,
+                   zorder=6)
     if tip[2] < -1e-9:
         # 3-D axes do not hide what is under the translucent table: say it.
         ax.plot([tip[0]] * 2, [tip[1]] * 2, [0.0, tip[2]], color="r", lw=2, zorder=6)
@@ -455,19 +459,22 @@ def _save_png(fig: Figure, path: Path, dpi: int) -> None:
 
 def plot_learning_curve(curves: dict[str, tuple[np.ndarray, np.ndarray]], expert_rate: float | None = None,
                         title: str = "JengaTower-v0, single-block placement") -> Figure:
-    """Evaluation success rate against training steps.
+    """Evaluation success rate against training steps, each point with its 95% Wilson interval
+    (:func:`jenga_gym.stats.wilson_interval`, as the evaluation tables) as a band.
 
     :param curves: label -> (timesteps (n,), successes (n, episodes) of 0/1)
     :param expert_rate: the scripted expert's success rate, drawn as a reference line
+    :param title: the axes' title
+    :return: the figure
     """
     fig = Figure(figsize=(6.4, 3.8))
     ax = fig.add_subplot()
     for label, (steps, successes) in curves.items():
         successes = np.asarray(successes, dtype=float).reshape(len(steps), -1)
-        mean = successes.mean(axis=1)
-        half = 1.96 * np.sqrt(np.clip(mean * (1 - mean), 1e-12, None) / successes.shape[1])
-        ax.plot(steps, mean, marker="o", ms=3, label=label)
-        ax.fill_between(steps, np.clip(mean - half, 0, 1), np.clip(mean + half, 0, 1), alpha=0.2)
+        trials = successes.shape[1]
+        band = np.array([wilson_interval(int(round(k)), trials) for k in successes.sum(axis=1)]).reshape(-1, 2)
+        ax.plot(steps, successes.mean(axis=1), marker="o", ms=3, label=label)
+        ax.fill_between(steps, band[:, 0], band[:, 1], alpha=0.2)
     if expert_rate is not None:
         ax.axhline(expert_rate, color="k", ls="--", lw=1, label="scripted expert")
     ax.set_xlabel("training steps")

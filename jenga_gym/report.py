@@ -20,9 +20,9 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Sequence
 
 import numpy as np
 
@@ -30,6 +30,7 @@ from jenga_gym.kinematics import (
     JOINT_NAMES,
     ArmSpec,
     forward_kinematics,
+    frame_yaw,
     inverse_kinematics,
     within_limits,
 )
@@ -317,7 +318,7 @@ def limit_failures(q: Sequence[float], spec: ArmSpec | None = None, tol: float =
     """
     s = spec or SPEC
     failures = []
-    for name, value, lo, hi in zip(JOINT_NAMES, q, s.q_min, s.q_max):
+    for name, value, lo, hi in zip(JOINT_NAMES, q, s.q_min, s.q_max, strict=True):
         if value < lo - tol:
             failures.append(f"{name} < {math.degrees(lo):g}")
         elif value > hi + tol:
@@ -469,16 +470,18 @@ def report_rows() -> list[Row]:
     for fk in fk_results():
         for i in range(3):  # the last row (0 0 0 1) is trivially right
             for j in range(4):
-                rows.append(_row("fk", fk.name, f"T[{i + 1},{j + 1}]", "m" if j == 3 else "1", fk.T[i, j], fk.reported_T[i, j], None))
-        for axis, value, rep in zip("xyz", fk.T[:3, 3], fk.reported_hand_p):
+                rows.append(_row("fk", fk.name, f"T[{i + 1},{j + 1}]", "m" if j == 3 else "1", fk.T[i, j],
+                                 fk.reported_T[i, j], None))
+        for axis, value, rep in zip("xyz", fk.T[:3, 3], fk.reported_hand_p, strict=True):
             rows.append(_row("fk", f"{fk.name} hand", f"p_{axis}", "m", value, rep, None))
         for i in range(3):
             for j in range(3):
-                rows.append(_row("fk", f"{fk.name} hand", f"R[{i + 1},{j + 1}]", "1", fk.T[i, j], fk.reported_hand_R[i, j], None))
+                rows.append(_row("fk", f"{fk.name} hand", f"R[{i + 1},{j + 1}]", "1", fk.T[i, j],
+                                 fk.reported_hand_R[i, j], None))
 
     for ik in ik_results():
         rep = REPORTED_IK[ik.name]
-        for axis, value, printed, dec in zip("xyz", ik.position, ik.printed_position, rep["p_decimals"]):
+        for axis, value, printed, dec in zip("xyz", ik.position, ik.printed_position, rep["p_decimals"], strict=True):
             rows.append(_row("ik", ik.name, f"p_{axis}", "m", value, printed, dec))
         for case, q in ((ik.name, ik.q), (f"{ik.name} (printed p)", ik.q_from_printed)):
             for k, joint in enumerate(JOINT_NAMES):
@@ -543,16 +546,21 @@ def format_report(ascii_only: bool = False) -> str:
     add(line)
     add("Kinematics report re-derived (shared/seeds/000_b7d0c82bc2a2ff33.txt) vs DESIGN.md section 1 errata")
     add(f"arm: d1..d5 = {', '.join(_fmt(v, 2) for v in SPEC.lengths)} m; default limits (deg) "
-        + ", ".join(f"{n} [{math.degrees(lo):g}, {math.degrees(hi):g}]" for n, lo, hi in zip(JOINT_NAMES, SPEC.q_min, SPEC.q_max)))
-    add("verdict: ✓ matches within printed rounding, ✗ erratum N differs (DESIGN.md erratum N), ⚠ erratum N right but flawed"
-        if not ascii_only else "verdict: ok matches within printed rounding, x erratum N differs, ! erratum N right but flawed")
+        + ", ".join(f"{n} [{math.degrees(lo):g}, {math.degrees(hi):g}]"
+                    for n, lo, hi in zip(JOINT_NAMES, SPEC.q_min, SPEC.q_max, strict=True)))
+    add("verdict: ✓ matches within printed rounding, ✗ erratum N differs (DESIGN.md erratum N), "
+        "⚠ erratum N right but flawed"
+        if not ascii_only else
+        "verdict: ok matches within printed rounding, x erratum N differs, ! erratum N right but flawed")
     add(line)
 
     add("\nParameters stated as numbers (sections 2.5, 2.6, Table 2)")
     add(f"  {'parameter':<26}{'required':>10}{'report':>10}  verdict")
     for r in (r for r in rows if r.section == "param"):
-        add(f"  {r.case + ' ' + r.quantity:<26}{_fmt(r.computed, 4, 10)}{_printed(r.reported, r.unit, 2, 10)}  {r.marker(ascii_only)}")
-    add("  (Table 2 also prints q3, q4 in [-150, -15] deg; section 2.6.2's [-135, -15] is the default, Table 2 a variant.)")
+        add(f"  {r.case + ' ' + r.quantity:<26}{_fmt(r.computed, 4, 10)}{_printed(r.reported, r.unit, 2, 10)}  "
+            f"{r.marker(ascii_only)}")
+    add("  (Table 2 also prints q3, q4 in [-150, -15] deg; section 2.6.2's [-135, -15] is the default, "
+        "Table 2 a variant.)")
 
     add("\nSection 2.4  Forward kinematics T_0E (rotation | position in m)")
     titles = {"zero": "Zero configuration", "config1": "Configuration 1", "config2": "Configuration 2"}
@@ -562,7 +570,8 @@ def format_report(ascii_only: bool = False) -> str:
         for i in range(4):
             comp = " ".join(_fmt(v, 6 if j == 3 else 4, 9) for j, v in enumerate(fk.T[i]))
             rep = " ".join(_fmt(v, 6 if j == 3 else 4, 9) for j, v in enumerate(fk.reported_T[i]))
-            verdict = _combined_marker([by_key[("fk", fk.name, f"T[{i + 1},{j + 1}]")] for j in range(4)], ascii_only) if i < 3 else ""
+            cells = [by_key[("fk", fk.name, f"T[{i + 1},{j + 1}]")] for j in range(4)] if i < 3 else []
+            verdict = _combined_marker(cells, ascii_only) if cells else ""
             add(f"    [{comp} ]   [{rep} ]  {verdict}")
         hand = [by_key[("fk", f"{fk.name} hand", f"p_{a}")] for a in "xyz"]
         hand_R = [by_key[("fk", f"{fk.name} hand", f"R[{i},{j}]")] for i in (1, 2, 3) for j in (1, 2, 3)]
@@ -570,7 +579,7 @@ def format_report(ascii_only: bool = False) -> str:
             f"{_combined_marker(hand, ascii_only)}")
         add(f"    hand-derived R_0E: {_combined_marker(hand_R, ascii_only) or 'matches'}")
         if fk.name == "config1":
-            yaw = math.degrees(math.atan2(fk.T[1, 0], fk.T[0, 0]))
+            yaw = math.degrees(frame_yaw(fk.T))
             add(f"    rotation = Rz({_fmt(yaw, 4)} deg): the tool points down, heading 90 + q1 - q5")
         if fk.name == "config2":
             add(f"    tool tip z = {_fmt(fk.T[2, 3], 6)} m: below the table top z = 0 (erratum 10); "
@@ -588,7 +597,8 @@ def format_report(ascii_only: bool = False) -> str:
             a = by_key[("ik", ik.name, joint)]
             b = by_key[("ik", f"{ik.name} (printed p)", joint)]
             add(f"    {joint:<7}{_fmt(math.degrees(ik.q[k]), 4, 11)}{_fmt(math.degrees(ik.q_from_printed[k]), 4, 15)}"
-                f"{_printed(a.reported, 'rad', rep['q_out_decimals'][k], 11)}   {a.marker(ascii_only):<14}| {b.marker(ascii_only)}")
+                f"{_printed(a.reported, 'rad', rep['q_out_decimals'][k], 11)}   {a.marker(ascii_only):<14}| "
+                f"{b.marker(ascii_only)}")
         lim = by_key[("ik", ik.name, "within limits")]
         feas = "yes" if ik.within_limits else "no: " + ", ".join(ik.failures)
         add(f"    within default limits: {feas}   {lim.marker(ascii_only) if lim.status == 'note' else ''}")
@@ -619,16 +629,18 @@ def format_report(ascii_only: bool = False) -> str:
     add("  are invalid due to negative values of q2' - true for v1..v4 only; v5..v8 have q2 > 0 and fail on q3, q4.")
     t2 = ArmSpec.table2()
     same = all(bool(within_limits(vr.q, t2)) == vr.within_limits for vr in vertex_results())
-    add(f"  With Table 2's limits (q3, q4 down to -150 deg) the feasibility verdicts {'are the same' if same else 'change'}.")
+    add("  With Table 2's limits (q3, q4 down to -150 deg) the feasibility verdicts "
+        f"{'are the same' if same else 'change'}.")
 
     bad = [r for r in rows if r.status in ("unexplained", "not reproduced")]
     n_cmp = sum(r.match is not None for r in rows)
     n_err = sum(r.status == "erratum" for r in rows)
     add("\n" + line)
-    add(f"{n_cmp} comparisons: {n_cmp - n_err - len(bad)} agree, {n_err} wrong in the report (explained by DESIGN.md errata "
-        f"{sorted({r.erratum for r in rows if r.status == 'erratum'})}), {len(bad)} unexplained")
+    add(f"{n_cmp} comparisons: {n_cmp - n_err - len(bad)} agree, {n_err} wrong in the report (explained by "
+        f"DESIGN.md errata {sorted({r.erratum for r in rows if r.status == 'erratum'})}), {len(bad)} unexplained")
     for r in bad:
-        add(f"  {r.marker(ascii_only)}: {r.section} {r.case} {r.quantity}: computed {r.computed} vs report {r.reported}")
+        add(f"  {r.marker(ascii_only)}: {r.section} {r.case} {r.quantity}: computed {r.computed} "
+            f"vs report {r.reported}")
     return "\n".join(text.rstrip() for text in out)
 
 

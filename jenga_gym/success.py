@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from jenga_gym.kinematics import fold_yaw
+
 __all__ = ["SuccessCriteria", "CRITERIA", "block_yaw", "yaw_error", "placement_errors", "goal_errors"]
 
 
@@ -30,7 +32,8 @@ class SuccessCriteria:
     release_steps: int = 3  # control steps a block must have been unheld before it counts as resting
 
     def within(self, xy: np.ndarray, z: np.ndarray, yaw: np.ndarray) -> np.ndarray:
-        return (np.asarray(xy) < self.xy_tolerance) & (np.abs(z) < self.z_tolerance) & (np.asarray(yaw) < self.yaw_tolerance)
+        return ((np.asarray(xy) < self.xy_tolerance) & (np.abs(z) < self.z_tolerance)
+                & (np.asarray(yaw) < self.yaw_tolerance))
 
 
 CRITERIA = SuccessCriteria()
@@ -46,8 +49,7 @@ def block_yaw(quaternions: np.ndarray) -> np.ndarray:
 
 def yaw_error(yaw_a, yaw_b) -> np.ndarray:
     """Unsigned heading difference of two blocks, using their half-turn symmetry: in [0, pi/2]."""
-    d = np.asarray(yaw_a) - np.asarray(yaw_b)
-    return np.abs(d - np.pi * np.round(d / np.pi))
+    return np.abs(fold_yaw(np.asarray(yaw_a) - np.asarray(yaw_b)))
 
 
 def placement_errors(position: np.ndarray, quaternion: np.ndarray, slot_center: np.ndarray,

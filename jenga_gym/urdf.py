@@ -134,12 +134,14 @@ def arm_urdf(spec: ArmSpec | None = None, name: str = "jenga_arm") -> str:
     links = ARM_LINKS
     for i in range(5):
         xyz, R = origins[i]
+        limits = (f'lower="{_fmt(spec.q_min[i])}" upper="{_fmt(spec.q_max[i])}" '
+                  f'velocity="{_fmt(spec.velocity_limits[i])}" effort="{_fmt(spec.effort_limits[i])}"')
         parts.append(f"""  <joint name="joint{i + 1}" type="revolute">
     <parent link="{links[i]}"/>
     <child link="{links[i + 1]}"/>
     <origin xyz="{_fmt(*xyz)}" rpy="{_fmt(*_rpy(R))}"/>
     <axis xyz="0 0 1"/>
-    <limit lower="{_fmt(spec.q_min[i])}" upper="{_fmt(spec.q_max[i])}" velocity="{_fmt(spec.velocity_limits[i])}" effort="{_fmt(spec.effort_limits[i])}"/>
+    <limit {limits}/>
   </joint>
 """)
     xyz, R = origins[5]

@@ -1,4 +1,5 @@
-"""Demonstrations: recording, the Minari dataset, the replay buffer and behaviour cloning."""
+"""Demonstrations: recording (agents.recording), the Minari dataset (agents.dataset), the replay buffer and
+behaviour cloning (agents.cloning), the command line (agents.demos)."""
 
 from __future__ import annotations
 
@@ -10,7 +11,10 @@ import pytest
 import torch
 
 import jenga_gym  # noqa: F401
-from agents.demos import fill_replay_buffer, load_demos, main, pretrain_policy, record_demos, to_transitions
+from agents.cloning import demo_labels, fill_replay_buffer, pretrain_policy
+from agents.dataset import load_demos, to_transitions
+from agents.demos import record_from_argv
+from agents.recording import NoisyPolicy, record_demos
 from agents.scripted import ScriptedExpert
 
 torch.set_num_threads(1)
@@ -96,7 +100,8 @@ def test_transitions(recorded):
     tr = to_transitions(episodes)
     n = sum(len(ep) for ep in episodes)
     assert tr["action"].shape == (n, 5) and tr["observation"]["observation"].shape == (n, 73)
-    np.testing.assert_array_equal(tr["next_observation"]["achieved_goal"][0], episodes[0].observations["achieved_goal"][1])
+    np.testing.assert_array_equal(tr["next_observation"]["achieved_goal"][0],
+                                  episodes[0].observations["achieved_goal"][1])
     assert tr["info"]["block_settled"].shape == tr["info"]["reach_distance"].shape == (n,)
     assert tr["terminated"].sum() == 3 and tr["info"]["is_success"].sum() == 3
     assert np.bincount(tr["episode"]).tolist() == [len(ep) for ep in episodes]
@@ -157,7 +162,7 @@ def test_pretrain_moves_the_actor_to_the_demonstrations(recorded, env, algo):
     assert len(losses) == 5 and losses[-1] < losses[0]
     assert error() < 0.8 * before
     if algo == "TD3":
-        for p, q in zip(model.actor.parameters(), model.actor_target.parameters()):
+        for p, q in zip(model.actor.parameters(), model.actor_target.parameters(), strict=True):
             assert torch.equal(p, q)
 
 
@@ -165,17 +170,17 @@ def test_cli(tmp_path, capsys):
     out = tmp_path / "cli"
     args = ["--episodes", "1", "--output", str(out), "--env-kwargs", "start_layers:0", "--action-mode", "joint",
             "--no-progress"]
-    rec = main(args)
+    rec = record_from_argv(args)
     printed = capsys.readouterr().out
     assert f"wrote 1 successful episodes ({rec.transitions} transitions) to {out}" in printed
     assert "recording: 1/1 episodes successful (100.0%)" in printed
     (ep,) = load_demos(out)
     assert ep.actions.shape == (rec.transitions, 6) and ep.infos["start_layers"][0] == 0
     with pytest.raises(SystemExit) as exc:  # no silent overwrite
-        main(args)
+        record_from_argv(args)
     assert exc.value.code == 2 and "already exists" in capsys.readouterr().err
     with pytest.raises(SystemExit) as exc:  # a negative noise level is refused, not ignored
-        main(["--episodes", "1", "--output", str(tmp_path / "neg"), "--noise", "-0.1", "--no-progress"])
+        record_from_argv(["--episodes", "1", "--output", str(tmp_path / "neg"), "--noise", "-0.1", "--no-progress"])
     assert exc.value.code == 2 and "noise must be a finite number >= 0, got -0.1" in capsys.readouterr().err
     with pytest.raises(ValueError, match="contradicts"):
         record_demos(1, {"action_mode": "joint"}, action_mode="cartesian", path_or_id=tmp_path / "x", progress=False)
@@ -191,8 +196,6 @@ def noisy(tmp_path_factory):
 
 
 def test_noisy_policy_perturbs_the_executed_action_and_keeps_the_label(env):
-    from agents.demos import NoisyPolicy
-
     obs, _ = env.reset(seed=2)
     expert = ScriptedExpert()
     policy = NoisyPolicy(expert, noise=0.5, suction_flip=1.0)
@@ -213,8 +216,6 @@ def test_noisy_policy_perturbs_the_executed_action_and_keeps_the_label(env):
 
 
 def test_noisy_recording_stores_executed_actions_and_labels(noisy, env):
-    from agents.demos import demo_labels
-
     rec, episodes = noisy
     assert rec.episodes == 2
     expert = ScriptedExpert()

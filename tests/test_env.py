@@ -15,12 +15,13 @@ import pytest
 
 import jenga_gym
 from agents.scripted import ScriptedExpert
+from jenga_gym import ENV_ID
 from jenga_gym.envs.jenga_tower import JengaTowerEnv, obs_field
 from jenga_gym.kinematics import ArmSpec
+from jenga_gym.sim import FeederConfig
 from jenga_gym.success import CRITERIA
 from jenga_gym.tower import TowerLayout
 
-ENV_ID = "JengaTower-v0"
 MODES = ("cartesian", "joint")
 GOAL = 6  # (x, y, z, cos 2 yaw, sin 2 yaw, settled)
 LAYOUT = TowerLayout()
@@ -29,7 +30,9 @@ INFO_KEYS = {
     "is_success", "blocks_placed", "blocks_to_place", "slot", "placement_errors", "block_xy_error",
     "block_z_error", "block_yaw_error", "block_settled", "block_held", "reach_distance", "disturbance",
     "tower_drift", "collapsed", "tower_stood", "start_layers", "sim_time",
+    "reward_distance", "reward_yaw", "reward_reach", "reward_placed",
 }
+REWARD_TERMS = ("reward_distance", "reward_yaw", "reward_reach", "reward_placed")
 
 
 # --------------------------------------------------------------------------- helpers
@@ -45,7 +48,8 @@ def zero_action(env) -> np.ndarray:
     return a
 
 
-def run_subprocess(code: str, env_update: dict | None = None, unset: tuple[str, ...] = ()) -> subprocess.CompletedProcess:
+def run_subprocess(code: str, env_update: dict | None = None,
+                   unset: tuple[str, ...] = ()) -> subprocess.CompletedProcess:
     env = dict(os.environ)
     env.update(env_update or {})
     for key in unset:
@@ -86,6 +90,7 @@ def assert_info_equal(a: dict, b: dict) -> None:
 
 
 def test_import_registers_the_env():
+    assert ENV_ID == "JengaTower-v0"
     assert ENV_ID in gym.registry
     assert gym.registry[ENV_ID].entry_point == "jenga_gym.envs.jenga_tower:JengaTowerEnv"
     jenga_gym.register_envs()  # idempotent
@@ -158,8 +163,8 @@ def test_observation_fields_are_consistent():
         np.testing.assert_allclose(obs_field(o, "slot_position"), obs["desired_goal"][:3])
         np.testing.assert_allclose(obs_field(o, "slot_minus_block"), obs["desired_goal"][:3] - obs["achieved_goal"][:3],
                                    atol=1e-6)
-        np.testing.assert_allclose(obs_field(o, "block_minus_tool"), obs_field(o, "block_position") - obs_field(o, "tool_position"),
-                                   atol=1e-6)
+        np.testing.assert_allclose(obs_field(o, "block_minus_tool"),
+                                   obs_field(o, "block_position") - obs_field(o, "tool_position"), atol=1e-6)
         # The slot of the first block after 5 layers: layer 5, index 0; its centre 7.5 mm under the top face.
         centre, yaw = LAYOUT.block_center(5, 0)
         np.testing.assert_allclose(obs["desired_goal"][:3], centre, atol=1e-6)
@@ -236,7 +241,7 @@ def test_same_seed_same_trajectory(mode):
     actions[10:20, -1] = 1.0  # vacuum on for a while
     a = rollout(mode, 123, actions)
     b = rollout(mode, 123, actions)  # a second environment (another PyBullet client)
-    for (oa, ra, ta, tra, ia), (ob, rb, tb, trb, ib) in zip(a, b):
+    for (oa, ra, ta, tra, ia), (ob, rb, tb, trb, ib) in zip(a, b, strict=True):
         assert_obs_equal(oa, ob)
         assert ra == rb and ta == tb and tra == trb
         assert_info_equal(ia, ib)
@@ -382,6 +387,15 @@ def test_bool_steps_per_block_rejected():
         ({"steps_per_block": -3}, r"steps_per_block must be an int in \[1, 100000\]"),
         ({"steps_per_block": 2.5}, r"steps_per_block must be an int in \[1, 100000\]"),
         ({"steps_per_block": "10"}, r"steps_per_block must be an int in \[1, 100000\]"),
+        ({"dense_yaw_weight": -0.01}, r"dense_yaw_weight must be a number in \[0, 100\]"),
+        ({"dense_yaw_weight": True}, r"dense_yaw_weight must be a number in \[0, 100\]"),
+        ({"dense_yaw_weight": "0.1"}, r"dense_yaw_weight must be a number in \[0, 100\]"),
+        ({"dense_reach_weight": float("nan")}, r"dense_reach_weight must be a number in \[0, 100\]"),
+        ({"dense_reach_weight": 101}, r"dense_reach_weight must be a number in \[0, 100\]"),
+        ({"feeder": "left"}, r"feeder must be None, a FeederConfig or a dict of its fields"),
+        ({"feeder": {"jitter": 0.0}}, r"feeder has no field 'jitter'; its fields are \['jitter_xy'"),
+        ({"feeder": {"jitter_xy": 0.05}}, r"jitter_xy must be in \[0, 0.03\]"),
+        ({"physics": {"time_step": 0.01}}, r"time_step must be in"),
     ],
 )
 def test_bad_arguments_raise(kwargs, pattern):
@@ -399,8 +413,10 @@ def test_bad_arguments_through_make():
 
 def test_good_edge_arguments_accepted():
     for kwargs in ({"start_layers": 16, "blocks_per_episode": 4}, {"blocks_per_episode": 54, "start_layers": 0},
-                   {"blocks_per_episode": np.int64(2)}, {"feeder_jitter_xy": 0.03, "feeder_jitter_yaw": math.radians(45)},
-                   {"physics": "precise"}, {"steps_per_block": 1}):
+                   {"blocks_per_episode": np.int64(2)},
+                   {"feeder_jitter_xy": 0.03, "feeder_jitter_yaw": math.radians(45)},
+                   {"physics": "precise"}, {"steps_per_block": 1},
+                   {"dense_yaw_weight": 0, "dense_reach_weight": 100.0}):
         JengaTowerEnv(**kwargs).close()
 
 
@@ -444,7 +460,8 @@ def test_non_finite_action_raises(bad):
         env.close()
 
 
-@pytest.mark.parametrize("mode, shape", [("cartesian", (4,)), ("cartesian", (6,)), ("cartesian", (1, 5)), ("joint", (5,))])
+@pytest.mark.parametrize("mode, shape",
+                         [("cartesian", (4,)), ("cartesian", (6,)), ("cartesian", (1, 5)), ("joint", (5,))])
 def test_wrong_action_shape_raises(mode, shape):
     env = JengaTowerEnv(action_mode=mode)
     try:
@@ -472,7 +489,7 @@ def test_out_of_range_action_is_clipped(mode):
             env.close()
 
     clipped, unit = run(5.0), run(1.0)
-    for (oa, ra, *_), (ob, rb, *_) in zip(clipped, unit):
+    for (oa, ra, *_), (ob, rb, *_) in zip(clipped, unit, strict=True):
         assert_obs_equal(oa, ob)
         assert ra == rb
     assert not np.allclose(obs_field(unit[-1][0]["observation"], "joint_goal"),
@@ -511,9 +528,17 @@ def test_compute_reward_equals_step_reward(reward_type):
             assert isinstance(reward, float)
             assert base.compute_reward(achieved, desired, info) == reward
             assert achieved[5] == float(info["block_settled"]) and desired[5] == 1.0
+            # The info's terms add up to the reward.
+            terms = [info[k] for k in REWARD_TERMS]
+            assert terms[0] + terms[1] + terms[2] + terms[3] == reward
             if reward_type == "sparse":
                 assert reward in (0.0, -1.0)
                 assert (reward == 0.0) == info["is_success"]
+                assert terms[:3] == [0.0, 0.0, 0.0] and info["reward_placed"] == reward
+            else:
+                assert info["reward_reach"] == pytest.approx(-0.5 * info["reach_distance"], rel=1e-12)
+                assert info["reward_placed"] == float(info["is_success"])
+                assert info["reward_distance"] <= 0.0 and info["reward_yaw"] <= 0.0
         if reward_type == "dense":
             # Closer to the goal is better: the expert's last reward beats the first (block at the feeder).
             assert trace[-1][1] > trace[0][1] + 0.2
@@ -595,6 +620,86 @@ def test_goal_tolerances_in_compute_reward():
         env.close()
 
 
+def test_dense_reward_weights():
+    info = {"block_settled": True, "reach_distance": 0.1}
+    goal = np.array([0.0, 0.3, 0.1, 1.0, 0.0, 1.0], dtype=np.float32)
+    off = goal.copy()  # 4 mm off in x, 0.3 rad off in yaw: does not count
+    off[0] += 0.004
+    off[3:5] = [math.cos(0.6), math.sin(0.6)]
+    for yaw_weight, reach_weight in ((0.01, 0.5), (0.2, 2.0), (0.0, 0.0)):
+        env = JengaTowerEnv(reward_type="dense", dense_yaw_weight=yaw_weight, dense_reach_weight=reach_weight)
+        try:
+            expected = -0.004 - yaw_weight * 0.3 - reach_weight * 0.1
+            assert env.compute_reward(off, goal, info) == pytest.approx(expected, abs=1e-6)
+            # At the goal only the reach term and the placement bonus remain.
+            assert env.compute_reward(goal, goal, info) == pytest.approx(1.0 - reach_weight * 0.1)
+        finally:
+            env.close()
+    # The default weights are the documented 0.01 per rad and 0.5 per m.
+    env = JengaTowerEnv(reward_type="dense")
+    try:
+        assert (env.dense_yaw_weight, env.dense_reach_weight) == (0.01, 0.5)
+    finally:
+        env.close()
+
+
+def test_reward_terms_follow_the_weights():
+    env = make(reward_type="dense", start_layers=2, dense_yaw_weight=0.3, dense_reach_weight=2.0)
+    try:
+        obs, info = env.reset(seed=0)
+        assert set(REWARD_TERMS) <= set(info)  # the reset's info has the step's keys
+        for _ in range(3):
+            obs, reward, *_, info = env.step(zero_action(env))
+            assert info["reward_reach"] == pytest.approx(-2.0 * info["reach_distance"], rel=1e-12)
+            assert info["reward_yaw"] == pytest.approx(-0.3 * info["block_yaw_error"], abs=1e-6)
+            assert sum(info[k] for k in REWARD_TERMS) == pytest.approx(reward, abs=1e-12)
+    finally:
+        env.close()
+
+
+# --------------------------------------------------------------------------- feeder and physics configs
+
+
+def test_feeder_argument():
+    env = JengaTowerEnv(start_layers=0, feeder={"position": [-0.2, 0.3], "jitter_xy": 0.0, "jitter_yaw": 0.0})
+    try:
+        obs, _ = env.reset(seed=0)
+        assert env.scene.feeder == FeederConfig(position=(-0.2, 0.3), jitter_xy=0.0, jitter_yaw=0.0)
+        np.testing.assert_allclose(obs["achieved_goal"][:2], [-0.2, 0.3], atol=2e-4)
+    finally:
+        env.close()
+    # The shorthands replace the feeder's jitter; what they leave alone keeps the feeder's value.
+    env = JengaTowerEnv(feeder=FeederConfig(jitter_xy=0.02, jitter_yaw=0.1), feeder_jitter_xy=0.0)
+    try:
+        assert (env.scene.feeder.jitter_xy, env.scene.feeder.jitter_yaw) == (0.0, 0.1)
+    finally:
+        env.close()
+    env = JengaTowerEnv()
+    try:
+        assert env.scene.feeder == FeederConfig()
+    finally:
+        env.close()
+
+
+def test_env_spec_json_round_trip():
+    kwargs = {"reward_type": "dense", "dense_reach_weight": 1.0, "start_layers": 3,
+              "feeder": {"jitter_xy": 0.0, "jitter_yaw": 0.0}, "physics": {"solver_iterations": 40}}
+    env = make(**kwargs)
+    try:
+        spec = gym.envs.registration.EnvSpec.from_json(env.spec.to_json())
+        assert spec.kwargs == kwargs
+        again = gym.make(spec)
+        try:
+            obs_a, _ = env.reset(seed=4)
+            obs_b, _ = again.reset(seed=4)
+            assert_obs_equal(obs_a, obs_b)
+            assert again.unwrapped.scene.physics.solver_iterations == 40
+        finally:
+            again.close()
+    finally:
+        env.close()
+
+
 # --------------------------------------------------------------------------- info, termination, truncation
 
 
@@ -610,7 +715,8 @@ def test_info_keys_and_values():
         # The reach distance is the tool's distance to the block's top.
         o = obs["observation"]
         top = obs_field(o, "block_position") + np.array([0, 0, 0.0075])
-        assert info["reach_distance"] == pytest.approx(float(np.linalg.norm(top - obs_field(o, "tool_position"))), abs=1e-5)
+        reach = float(np.linalg.norm(top - obs_field(o, "tool_position")))
+        assert info["reach_distance"] == pytest.approx(reach, abs=1e-5)
         obs, reward, terminated, truncated, info = env.step(zero_action(env))
         assert INFO_KEYS <= set(info)
         assert info["sim_time"] == pytest.approx(1 / 24, rel=1e-6)

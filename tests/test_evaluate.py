@@ -16,7 +16,7 @@ import pytest
 import torch
 
 import jenga_gym  # noqa: F401
-from agents.evaluate import episode_options, evaluate, record_video, summarize, wilson_interval, write_outputs
+from agents.evaluate import episode_options, evaluate, summarize, wilson_interval, write_outputs
 from agents.policies import RandomPolicy, algo_of_model, load_model, load_policy
 from jenga_gym.success import CRITERIA
 
@@ -58,7 +58,11 @@ def test_wilson_interval_edges():
     assert hi == 1.0 and lo > 0.0
     # Wider with a larger z, narrower with more trials.
     assert wilson_interval(5, 10, z=2.576)[0] < wilson_interval(5, 10)[0]
-    assert wilson_interval(50, 100)[1] - wilson_interval(50, 100)[0] < wilson_interval(5, 10)[1] - wilson_interval(5, 10)[0]
+    def width(k: int, n: int) -> float:
+        lo, hi = wilson_interval(k, n)
+        return hi - lo
+
+    assert width(50, 100) < width(5, 10)
 
 
 # -- evaluate / summarize / write_outputs ---------------------------------------------------------------
@@ -195,7 +199,8 @@ def test_evaluate_argument_checks():
 
 def test_fixed_start_layers_are_kept():
     res = evaluate(["scripted"], env_kwargs={"start_layers": MAX_LAYERS}, episodes=2, seed=5, progress=False)
-    assert [(e.seed, e.start_layers, e.success) for e in res["scripted"]] == [(5, MAX_LAYERS, True), (6, MAX_LAYERS, True)]
+    expected = [(5, MAX_LAYERS, True), (6, MAX_LAYERS, True)]
+    assert [(e.seed, e.start_layers, e.success) for e in res["scripted"]] == expected
 
 
 # -- the command line ------------------------------------------------------------------------------
@@ -363,26 +368,3 @@ def test_random_policy_is_seeded(cartesian_env):
     action, state = RandomPolicy(cartesian_env.action_space, 0).predict(batch)
     assert action.shape == (3, 5) and state is None
 
-
-# -- video -----------------------------------------------------------------------------------------
-def test_record_video_gif(tmp_path):
-    from PIL import Image
-
-    gif, last = tmp_path / "videos" / "episode.gif", tmp_path / "frames" / "last.png"
-    result, n = record_video("scripted", str(gif), {"start_layers": MAX_LAYERS}, seed=0, size=64,
-                             final_frame=str(last))
-    assert result.success and result.start_layers == MAX_LAYERS and result.seed == 0
-    assert n > 10  # every 2nd step of a ~110-step episode, and the last frame
-    assert n == math.ceil(result.steps / 2) + 1
-    assert gif.read_bytes()[:6] in (b"GIF87a", b"GIF89a")
-    with Image.open(gif) as image:
-        assert image.size == (64, 64)
-        assert 1 < image.n_frames <= n  # identical consecutive frames may be merged
-    with Image.open(last) as image:
-        assert image.format == "PNG" and image.size == (64, 64)
-
-
-def test_record_video_refuses_other_formats(tmp_path):
-    with pytest.raises(ValueError, match=r"\.gif or \.mp4"):
-        record_video("scripted", str(tmp_path / "x.avi"), {"start_layers": MAX_LAYERS}, seed=0, size=64)
-    assert not (tmp_path / "x.avi").exists()

@@ -2,18 +2,21 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
+import re
 
 import gymnasium as gym
 import numpy as np
 import pytest
 
-import jenga_gym  # noqa: F401  (registers the environment)
-from agents.scripted import ScriptedExpert
+from agents.policies import load_policy
+from agents.scripted import ExpertSettings, ScriptedExpert, main
+from jenga_gym import ENV_ID
 from jenga_gym.envs.jenga_tower import obs_field
+from jenga_gym.kinematics import ArmSpec
 from jenga_gym.success import CRITERIA
-
-ENV_ID = "JengaTower-v0"
+from jenga_gym.tower import BlockSpec, TowerLayout
 
 
 def run_episode(env, expert, seed: int, start_layers: int | None = None, force_release_at: int | None = None):
@@ -102,7 +105,7 @@ def test_batched_observations_give_batched_actions():
         batch = {k: np.stack([o[k] for o in singles]) for k in singles[0]}
         actions, state = expert.predict(batch)
         assert actions.shape == (3, 5) and actions.dtype == np.float32 and state is None
-        for o, a in zip(singles, actions):
+        for o, a in zip(singles, actions, strict=True):
             np.testing.assert_array_equal(a, expert.predict(o)[0])
         assert not np.allclose(actions[0], actions[2])
         assert expert.predict(batch["observation"])[0].shape == (3, 5)
@@ -111,15 +114,117 @@ def test_batched_observations_give_batched_actions():
             env.close()
 
 
-def test_for_env_matches_the_action_mode():
+LONG_ARM = ArmSpec(d2=0.22, d3=0.27)
+TALL_BLOCKS = TowerLayout(block=BlockSpec(height=0.02), n_layers=12)
+
+
+def test_for_env_takes_the_action_mode_arm_and_tower():
     from stable_baselines3.common.vec_env import DummyVecEnv
 
-    env = gym.make(ENV_ID, action_mode="joint")
-    assert ScriptedExpert.for_env(env).action_mode == "joint"
-    env.close()
-    venv = DummyVecEnv([lambda: gym.make(ENV_ID, action_mode="joint")])
-    assert ScriptedExpert.for_env(venv).action_mode == "joint"
-    venv.close()
+    env = gym.make(ENV_ID, action_mode="joint", spec=LONG_ARM, layout=TALL_BLOCKS)
+    try:
+        for expert in (ScriptedExpert.for_env(env), load_policy("scripted", env)):
+            assert isinstance(expert, ScriptedExpert)
+            assert expert.action_mode == "joint" and expert.spec == LONG_ARM and expert.layout == TALL_BLOCKS
+            assert expert.settings == ExpertSettings()
+    finally:
+        env.close()
+    settings = ExpertSettings(approach_height=0.05)
+    venv = DummyVecEnv([lambda: gym.make(ENV_ID, action_mode="joint", spec=ArmSpec.table2())] * 2)
+    try:
+        expert = ScriptedExpert.for_env(venv, settings)  # through get_attr
+        assert expert.action_mode == "joint" and expert.spec == ArmSpec.table2() and expert.settings is settings
+        assert expert.layout == TowerLayout()
+    finally:
+        venv.close()
+    gym_venv = gym.vector.SyncVectorEnv([lambda: gym.make(ENV_ID, spec=LONG_ARM)])
+    try:
+        assert ScriptedExpert.for_env(gym_venv).spec == LONG_ARM
+    finally:
+        gym_venv.close()
+
+
+def test_for_env_refuses_a_vector_env_of_different_arms():
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    venv = DummyVecEnv([lambda: gym.make(ENV_ID), lambda: gym.make(ENV_ID, spec=LONG_ARM)])
+    try:
+        with pytest.raises(ValueError, match="differ in 'spec_arm'"):
+            ScriptedExpert.for_env(venv)
+    finally:
+        venv.close()
+
+
+@pytest.mark.parametrize("spec", [LONG_ARM, ArmSpec.table2()], ids=["d2=0.22,d3=0.27", "table2"])
+@pytest.mark.parametrize("how", ["for_env", "load_policy"])
+def test_joint_mode_expert_places_blocks_on_the_envs_arm(spec, how):
+    # With the default arm's IK instead, the joint goals it sends miss on the long arm (0 of 3).
+    # Table 2's wider q3, q4 limits are never needed here: that case checks the fix breaks nothing.
+    env = gym.make(ENV_ID, action_mode="joint", spec=spec)
+    expert = ScriptedExpert.for_env(env) if how == "for_env" else load_policy("scripted", env)
+    try:
+        for seed, layers in ((0, 0), (1, 9)):
+            steps, info, terminated, _ = run_episode(env, expert, seed=seed, start_layers=layers)
+            assert terminated and info["is_success"] and info["blocks_placed"] == 1, (seed, layers)
+            (errors,) = info["placement_errors"]
+            assert errors["xy"] < 0.002 and errors["yaw"] < math.radians(1), errors
+    finally:
+        env.close()
+
+
+# --------------------------------------------------------------------------- settings
+
+
+def test_default_settings_are_the_documented_defaults():
+    s = ExpertSettings()
+    assert s.approach_height == 0.04 and s.carry_clearance == 0.03 and s.release_band == (-0.0005, 0.0025)
+    assert s.pick_yaw == pytest.approx(math.radians(3)) and s.place_yaw == pytest.approx(math.radians(2))
+    assert s.grasp_headings == 36
+    assert ScriptedExpert().settings == s
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        s.approach_height = 0.1  # type: ignore[misc]
+
+
+@pytest.mark.parametrize("name, value, message", [
+    ("approach_height", -0.01, r"approach_height must be a distance in \[0, 0.5\] m, got -0.01"),
+    ("tower_radius", float("nan"), "tower_radius must be a distance"),
+    ("press_depth", 1.0, "press_depth must be a distance"),
+    ("slow_step", 0.0, "slow_step must be > 0"),
+    ("pick_yaw", 0.0, r"pick_yaw must be an angle in \(0, pi/2\] rad"),
+    ("placed_yaw", 2.0, "placed_yaw must be an angle"),
+    ("release_band", (0.002, 0.001), "release_band must be"),
+    ("release_band", (0.001,), "release_band must be"),
+    ("grasp_headings", 0, r"grasp_headings must be an int in \[1, 3600\]"),
+    ("grasp_headings", 3.5, "grasp_headings must be an int"),
+    ("release_xy", True, "release_xy must be a distance"),
+])
+def test_bad_settings_are_refused(name, value, message):
+    with pytest.raises(ValueError, match=message):
+        ExpertSettings(**{name: value})
+
+
+def test_bad_constructor_arguments_are_refused():
+    with pytest.raises(TypeError, match="settings must be ExpertSettings or None, got dict"):
+        ScriptedExpert("cartesian", settings={"approach_height": 0.05})
+    with pytest.raises(TypeError, match="spec must be ArmSpec or None, got str"):
+        ScriptedExpert("cartesian", spec="long")
+
+
+def test_settings_steer_the_expert():
+    env = gym.make(ENV_ID, start_layers=0)
+    try:
+        obs, _ = env.reset(seed=2)
+        tool_z = obs_field(obs["observation"], "tool_position")[2]
+        block_top = obs_field(obs["observation"], "block_position")[2] + 0.0075
+        # From above, the first steps head for the approach point: higher approach, less descent.
+        low = ScriptedExpert(settings=ExpertSettings(approach_height=0.02)).predict(obs)[0]
+        high = ScriptedExpert(settings=ExpertSettings(approach_height=0.2)).predict(obs)[0]
+        assert tool_z > block_top + 0.2
+        assert low[2] < high[2] and np.array_equal(low[-1:], high[-1:])
+        np.testing.assert_array_equal(ScriptedExpert(settings=ExpertSettings()).predict(obs)[0],
+                                      ScriptedExpert().predict(obs)[0])
+    finally:
+        env.close()
 
 
 def test_expert_drives_an_sb3_vec_env():
@@ -135,7 +240,7 @@ def test_expert_drives_an_sb3_vec_env():
             actions, _ = expert.predict(obs)
             assert actions.shape == (2, 5)
             obs, rewards, dones, infos = venv.step(actions)
-            for i, (done, info) in enumerate(zip(dones, infos)):
+            for i, (done, info) in enumerate(zip(dones, infos, strict=True)):
                 if done and i not in done_success:
                     done_success[i] = info["is_success"]
             if len(done_success) == 2:
@@ -168,7 +273,8 @@ def test_expert_places_a_block_on_every_layer(mode, layers):
             assert abs(errors["z"]) < CRITERIA.z_tolerance, where
             assert errors["yaw"] < CRITERIA.yaw_tolerance, where
             # The expert is far better than the tolerances.
-            assert errors["xy"] < 0.002 and abs(errors["z"]) < 0.002 and errors["yaw"] < math.radians(1), (where, errors)
+            assert errors["xy"] < 0.002 and abs(errors["z"]) < 0.002, (where, errors)
+            assert errors["yaw"] < math.radians(1), (where, errors)
             assert info["disturbance"] < 0.002 and not info["collapsed"], where
     finally:
         env.close()
@@ -192,12 +298,14 @@ def test_expert_builds_three_blocks_in_a_row():
         steps, info, terminated, truncated = run_episode(env, expert, seed=0)
         assert terminated and not truncated and info["is_success"]
         assert info["blocks_placed"] == 3 and len(info["placement_errors"]) == 3
-        assert all(e["xy"] < CRITERIA.xy_tolerance and e["yaw"] < CRITERIA.yaw_tolerance for e in info["placement_errors"])
+        assert all(e["xy"] < CRITERIA.xy_tolerance and e["yaw"] < CRITERIA.yaw_tolerance
+                   for e in info["placement_errors"])
     finally:
         env.close()
 
 
-@pytest.mark.parametrize("mode, seed, layers, release_at", [("cartesian", 0, 2, 3), ("joint", 1, 9, 10), ("cartesian", 2, 16, 20)])
+@pytest.mark.parametrize("mode, seed, layers, release_at",
+                         [("cartesian", 0, 2, 3), ("joint", 1, 9, 10), ("cartesian", 2, 16, 20)])
 def test_expert_recovers_from_a_dropped_block(mode, seed, layers, release_at):
     env = gym.make(ENV_ID, action_mode=mode)
     expert = ScriptedExpert(mode)
@@ -249,6 +357,56 @@ def test_expert_recovers_from_a_block_dropped_next_to_the_tower():
     import sys
 
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    result = subprocess.run([sys.executable, "-c", NEXT_TO_TOWER], capture_output=True, text=True, timeout=120, cwd=root)
+    result = subprocess.run([sys.executable, "-c", NEXT_TO_TOWER], capture_output=True, text=True, timeout=120,
+                            cwd=root)
     assert result.returncode == 0, f"crashed with return code {result.returncode}"
     assert "RESULT True False" in result.stdout, result.stdout
+
+
+# --------------------------------------------------------------------------- command line
+
+
+def test_cli_records_the_expert(tmp_path, capsys):
+    from PIL import Image
+
+    gif, png = tmp_path / "out" / "expert.gif", tmp_path / "last.png"
+    code = main(["--output", str(gif), "--env-kwargs", "start_layers:17", "blocks_per_episode:1",
+                 "--frame-every", "20", "--size", "32", "--final-frame", str(png)])
+    assert code == 0
+    out = capsys.readouterr().out
+    assert "placed 1/1 blocks" in out and "success True" in out and f"wrote {gif}" in out
+    with Image.open(gif) as image:
+        assert image.size == (32, 32)
+    with Image.open(png) as image:
+        assert image.format == "PNG"
+
+
+def test_cli_aliases_set_the_env_kwargs(tmp_path, capsys):
+    gif = tmp_path / "e.gif"
+    # --video and --every are the old names; --blocks/--start-layers/--action-mode set env kwargs.
+    code = main(["--video", str(gif), "--blocks", "1", "--start-layers", "17", "--action-mode", "joint",
+                 "--every", "50", "--size", "16"])
+    assert code == 0 and gif.exists()
+    captured = capsys.readouterr()
+    assert "--every is deprecated, use --frame-every" in captured.err
+    assert "placed 1/1 blocks" in captured.out
+    # ceil(steps / 50) frames plus the last one: far fewer than the default stride's
+    steps = int(captured.out.split(" steps")[0].rsplit(" ", 1)[1])
+    assert f"({-(-steps // 50) + 1} frames)" in captured.out
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--output", "x.avi"], "--output: video path must end in .gif or .mp4"),
+    (["--blocks", "2", "--env-kwargs", "blocks_per_episode:3"], "--blocks 2 contradicts --env-kwargs"),
+    (["--blocks", "60"], r"blocks_per_episode must be an int in \[1, 54\]"),
+    (["--start-layers", "18"], r"start_layers must be 'random' or an int in \[0, 17\]"),
+    (["--env-kwargs", "no_such_argument:1"], "no_such_argument"),
+    (["--frame-every", "0"], "--frame-every and --fps must be >= 1"),
+    (["--env-kwargs", "oops"], "key:value"),
+])
+def test_cli_bad_arguments_exit_with_usage_errors(tmp_path, capsys, argv, message):
+    with pytest.raises(SystemExit) as exit_info:
+        main(["--output", str(tmp_path / "e.gif"), *argv] if argv[0] != "--output" else argv)
+    assert exit_info.value.code == 2
+    assert re.search(message, capsys.readouterr().err)
+    assert not (tmp_path / "e.gif").exists()

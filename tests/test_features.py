@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 import torch
 
-import jenga_gym  # noqa: F401
 from agents.features import COARSE_SCALES, FINE_SCALES, JengaFeatures
+from jenga_gym import ENV_ID
 from jenga_gym.envs.jenga_tower import OBSERVATION_LAYOUT, OBSERVATION_SLICES
 
 torch.set_num_threads(1)
@@ -16,7 +16,7 @@ torch.set_num_threads(1)
 
 @pytest.fixture(scope="module")
 def env():
-    env = gym.make("JengaTower-v0")
+    env = gym.make(ENV_ID)
     yield env
     env.close()
 

@@ -8,8 +8,10 @@ import pytest
 import torch
 
 import jenga_gym  # noqa: F401
-from agents.demos import BehaviourCloning, demo_labels, load_demos, record_demos, to_transitions
+from agents.cloning import BehaviourCloning, demo_labels
+from agents.dataset import load_demos, to_transitions
 from agents.finetune import DemoAnchor
+from agents.recording import record_demos
 
 torch.set_num_threads(1)
 

@@ -21,10 +21,13 @@ from jenga_gym.kinematics import (
     dh_table,
     fold_yaw,
     forward_kinematics,
+    frame_yaw,
     inverse_kinematics,
+    q5_for_heading,
     tool_yaw,
     within_limits,
 )
+from jenga_gym.success import yaw_error
 
 DEG = math.pi / 180.0
 D1, D2, D3, D4, D5 = 0.15, 0.20, 0.25, 0.10, 0.05
@@ -306,7 +309,7 @@ def test_fk_symbolic_entries_of_errata_3(rng):
 def test_fk_topdown_rotation_is_rz_of_heading(rng):
     q = sample_topdown(rng, 500)
     T = forward_kinematics(q)
-    for Ti, qi in zip(T, q):
+    for Ti, qi in zip(T, q, strict=True):
         np.testing.assert_allclose(Ti[:3, :3], rz(math.pi / 2 + qi[0] - qi[4]), atol=1e-12)
 
 
@@ -548,15 +551,14 @@ def test_ik_round_trip_single_path(rng):
     q_true = sample_topdown(rng, 2500)
     p = forward_kinematics(q_true)[:, :3, 3]
     yaw = rng.uniform(-math.pi, math.pi, size=len(p))
-    q = np.array([inverse_kinematics(tuple(float(v) for v in pi), float(yi)) for pi, yi in zip(p, yaw)])
+    q = np.array([inverse_kinematics(tuple(float(v) for v in pi), float(yi)) for pi, yi in zip(p, yaw, strict=True)])
     T = forward_kinematics(q)
     np.testing.assert_allclose(T[:, :3, 3], p, rtol=0, atol=1e-9)
     np.testing.assert_allclose(wrap_to(heading(T) - yaw, math.pi), 0.0, atol=1e-9)
     np.testing.assert_allclose(q[:, 1] + q[:, 2] + q[:, 3], -math.pi / 2, atol=1e-12)
     np.testing.assert_allclose(q[:, :4], q_true[:, :4], atol=1e-7)
-    q_nf = np.array(
-        [inverse_kinematics(list(pi), float(yi), fold=False, check_limits=False) for pi, yi in zip(p[:500], yaw[:500])]
-    )
+    q_nf = np.array([inverse_kinematics(list(pi), float(yi), fold=False, check_limits=False)
+                     for pi, yi in zip(p[:500], yaw[:500], strict=True)])
     np.testing.assert_allclose(wrap_to(heading(forward_kinematics(q_nf)) - yaw[:500], 2 * math.pi), 0.0, atol=1e-9)
 
 
@@ -584,7 +586,7 @@ def test_ik_elbow_up_recovers_positive_q3(rng):
     np.testing.assert_allclose(wrap_to(q - q_true, 2 * math.pi), 0.0, atol=1e-7)
     np.testing.assert_allclose(forward_kinematics(q), forward_kinematics(q_true), atol=1e-9)
     # The single path agrees.
-    for pi, yi, qi in zip(p[:300], yaw[:300], q_true[:300]):
+    for pi, yi, qi in zip(p[:300], yaw[:300], q_true[:300], strict=True):
         qs = inverse_kinematics(tuple(pi.tolist()), float(yi), elbow="up", check_limits=False, fold=False)
         np.testing.assert_allclose(wrap_to(qs - qi, 2 * math.pi), 0.0, atol=1e-7)
 
@@ -607,7 +609,7 @@ def _targets(rng, n=200):
 
 def test_ik_single_forms_agree_exactly(rng):
     p, yaw = _targets(rng)
-    for pi, yi in zip(p, yaw):
+    for pi, yi in zip(p, yaw, strict=True):
         t = tuple(float(v) for v in pi)
         a = inverse_kinematics(t, float(yi))
         b = inverse_kinematics(list(t), float(yi))
@@ -633,7 +635,7 @@ def test_ik_batched_forms_agree_exactly(rng):
 def test_ik_single_and_batched_paths_agree_closely(rng):
     p, yaw = _targets(rng, 1000)
     batch = inverse_kinematics(p, yaw)
-    single = np.array([inverse_kinematics(tuple(pi.tolist()), float(yi)) for pi, yi in zip(p, yaw)])
+    single = np.array([inverse_kinematics(tuple(pi.tolist()), float(yi)) for pi, yi in zip(p, yaw, strict=True)])
     np.testing.assert_allclose(single, batch, rtol=0, atol=1e-12)
     batch = inverse_kinematics(p, None, elbow="up", check_limits=False)
     single = np.array([inverse_kinematics(tuple(pi.tolist()), None, elbow="up", check_limits=False) for pi in p])
@@ -683,7 +685,7 @@ def test_ik_fold_keeps_q5_within_90_degrees(rng):
     yaw = rng.uniform(-4 * math.pi, 4 * math.pi, size=len(p))
     q = inverse_kinematics(p, yaw, fold=True)
     assert np.all(np.abs(q[:, 4]) <= math.pi / 2 + 1e-12)
-    for pi, yi in zip(p[:100], yaw[:100]):
+    for pi, yi in zip(p[:100], yaw[:100], strict=True):
         assert abs(inverse_kinematics(tuple(pi.tolist()), float(yi))[4]) <= math.pi / 2 + 1e-12
 
 
@@ -822,7 +824,7 @@ def test_ik_never_returns_nan(rng):
     counts = {"ok": 0, "unreachable": 0}
     for elbow in ("down", "up"):
         for check in (True, False):
-            for t, y in zip(targets, yaws):
+            for t, y in zip(targets, yaws, strict=True):
                 for form in (tuple(t.tolist()), t[None, :]):
                     try:
                         q = inverse_kinematics(form, float(y), elbow=elbow, check_limits=check)
@@ -916,6 +918,81 @@ def test_fold_yaw_range_and_congruence(rng):
     assert np.all(np.abs(f) <= math.pi / 2 + 1e-12)
     k = (a - f) / math.pi
     np.testing.assert_allclose(k, np.round(k), atol=1e-9)
+
+
+def test_yaw_error_is_the_folded_difference(rng):
+    a, b = rng.uniform(-10, 10, size=(2, 500))
+    err = yaw_error(a, b)
+    assert np.all((err >= 0) & (err <= math.pi / 2 + 1e-12))
+    np.testing.assert_array_equal(err, np.abs(fold_yaw(a - b)))
+    # A half turn is no error; a quarter turn the largest.
+    assert float(yaw_error(0.3 + math.pi, 0.3)) == pytest.approx(0.0, abs=1e-12)
+    assert float(yaw_error(0.3 + math.pi / 2, 0.3)) == pytest.approx(math.pi / 2)
+
+
+# --------------------------------------------------------------------------- frame_yaw, q5_for_heading
+
+
+def test_frame_yaw_of_rotations_about_the_vertical(rng):
+    for psi in rng.uniform(-math.pi, math.pi, 50):
+        T = np.eye(4)
+        T[:3, :3] = rz(psi)
+        yaw = frame_yaw(T)
+        assert isinstance(yaw, float) and yaw == pytest.approx(psi, abs=1e-12)
+        assert frame_yaw(T[:3, :3]) == yaw
+
+
+def test_frame_yaw_matches_tool_yaw_top_down_and_batches(rng):
+    q = sample_topdown(rng, 500)
+    T = forward_kinematics(q)
+    batch = frame_yaw(T)
+    assert isinstance(batch, np.ndarray) and batch.shape == (len(q),)
+    np.testing.assert_allclose(wrap_to(batch - tool_yaw(q), 2 * math.pi), 0.0, atol=1e-12)
+    # One transform takes math.atan2, a batch numpy's: they may differ in the last bit only.
+    np.testing.assert_allclose(batch[:20], [frame_yaw(t) for t in T[:20]], rtol=0, atol=1e-15)
+
+
+def test_frame_yaw_of_a_tilted_tool_is_its_projected_x_axis(rng):
+    # Off the top-down manifold the closed form 90 + q1 - q5 no longer holds; the projection does.
+    q = rng.uniform(np.array(ArmSpec().q_min), np.array(ArmSpec().q_max), size=(200, 5))
+    T = forward_kinematics(q)
+    x_axis = T[:, :3, 0]
+    np.testing.assert_allclose(np.cos(frame_yaw(T)) * np.hypot(x_axis[:, 0], x_axis[:, 1]), x_axis[:, 0], atol=1e-12)
+    assert np.abs(wrap_to(frame_yaw(T) - tool_yaw(q), 2 * math.pi)).max() > 0.1
+
+
+@pytest.mark.parametrize("shape", [(4,), (4, 3), (2, 2)])
+def test_frame_yaw_rejects_other_shapes(shape):
+    with pytest.raises(ValueError, match="frame_yaw needs transforms"):
+        frame_yaw(np.zeros(shape))
+
+
+def test_q5_for_heading_turns_the_tool_to_the_heading(rng):
+    spec = ArmSpec()
+    for target in sample_topdown(rng, 200):
+        yaw = float(rng.uniform(-math.pi, math.pi))
+        q = target.copy()
+        q[4] = q5_for_heading(q[0], yaw, spec)
+        assert spec.q_min[4] <= q[4] <= spec.q_max[4]
+        reached = frame_yaw(forward_kinematics(q, spec))
+        wanted_q5 = math.remainder(math.pi / 2 + q[0] - yaw, 2 * math.pi)
+        if spec.q_min[4] <= wanted_q5 <= spec.q_max[4]:
+            assert math.remainder(reached - yaw, 2 * math.pi) == pytest.approx(0.0, abs=1e-9)
+        else:  # beyond a limit: as far as q5 goes, not folded by a half turn
+            assert q[4] in (spec.q_min[4], spec.q_max[4])
+            assert abs(q[4] - wanted_q5) < math.pi
+
+
+def test_q5_for_heading_values_and_spec_limits():
+    # Heading 90 deg + q1 needs q5 = 0; q1 = 0, heading 0 needs q5 = 90 deg (on the limit).
+    assert q5_for_heading(0.3, math.pi / 2 + 0.3) == pytest.approx(0.0, abs=1e-15)
+    assert q5_for_heading(0.0, 0.0) == pytest.approx(math.pi / 2)
+    # Heading -100 deg needs q5 = 190 deg = -170 deg: beyond -90, so clipped to -90 (not folded to 10).
+    assert q5_for_heading(0.0, math.radians(-100)) == pytest.approx(-math.pi / 2)
+    narrow = dataclasses.replace(ArmSpec(), q_min=rad(-90, 0, -135, -135, -30), q_max=rad(90, 120, -15, -15, 30))
+    assert q5_for_heading(0.0, 0.0, narrow) == pytest.approx(math.radians(30))
+    assert q5_for_heading(0.0, math.pi, narrow) == pytest.approx(math.radians(-30))
+    assert q5_for_heading(0.0, math.radians(80), narrow) == pytest.approx(math.radians(10))
 
 
 @pytest.mark.parametrize("value", [np.float32(0.2), np.int64(1)], ids=["float32", "int64"])

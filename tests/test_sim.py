@@ -10,10 +10,11 @@ import numpy as np
 import pybullet as p
 import pytest
 
+import jenga_gym.sim
+from jenga_gym.envs import jenga_tower
 from jenga_gym.envs.jenga_tower import JengaTowerEnv
 from jenga_gym.kinematics import ArmSpec, inverse_kinematics
-from jenga_gym.sim.config import PhysicsConfig
-from jenga_gym.sim.scene import REST_SPEED, FeederConfig, JengaScene
+from jenga_gym.sim import FeederConfig, JengaScene, PhysicsConfig
 from jenga_gym.tower import TowerLayout
 
 SPEC = ArmSpec()
@@ -93,7 +94,8 @@ def test_substeps_and_control_dt(kwargs, substeps):
 @pytest.mark.parametrize(
     "kwargs, pattern",
     [
-        ({"time_step": 1 / 200}, "time_step"), ({"time_step": 1e-5}, "time_step"), ({"time_step": float("nan")}, "time_step"),
+        ({"time_step": 1 / 200}, "time_step"), ({"time_step": 1e-5}, "time_step"),
+        ({"time_step": float("nan")}, "time_step"),
         ({"solver_iterations": 0}, "solver_iterations"), ({"solver_iterations": 501}, "solver_iterations"),
         ({"solver_iterations": 50.0}, "solver_iterations"),
         ({"control_frequency": 0.5}, "control_frequency"), ({"control_frequency": 241.0}, "control_frequency"),
@@ -127,6 +129,12 @@ def test_env_uses_the_preset():
     env = JengaTowerEnv(physics=custom)
     assert env.scene.physics is custom
     env.close()
+    # A dict of fields, as JSON env_kwargs give, is the same config.
+    env = JengaTowerEnv(physics={"solver_iterations": 30})
+    assert env.scene.physics == custom
+    env.close()
+    with pytest.raises(ValueError, match="physics has no field 'solver'"):
+        JengaTowerEnv(physics={"solver": 30})
 
 
 def test_feeder_config_validation():
@@ -137,6 +145,45 @@ def test_feeder_config_validation():
         FeederConfig(jitter_yaw=math.radians(46))
     with pytest.raises(ValueError, match="position"):
         FeederConfig(position=(0.1, float("nan")))
+    with pytest.raises(ValueError, match="position"):
+        FeederConfig(position=(0.1, 0.2, 0.3))
+    with pytest.raises(ValueError, match="yaw must be a finite angle"):
+        FeederConfig(yaw=float("inf"))
+    for bad in ("0.01", True, None):
+        with pytest.raises(ValueError, match="jitter_xy"):
+            FeederConfig(jitter_xy=bad)
+    # A position from JSON is a list: it becomes a tuple, so the config stays hashable.
+    config = FeederConfig(position=[-0.2, 0.3])
+    assert config.position == (-0.2, 0.3) and hash(config) == hash(FeederConfig(position=(-0.2, 0.3)))
+
+
+def test_sim_package_exports():
+    for name in jenga_gym.sim.__all__:
+        assert getattr(jenga_gym.sim, name).__module__.startswith("jenga_gym.sim."), name
+    assert {"PhysicsConfig", "FeederConfig", "JengaScene"} <= set(jenga_gym.sim.__all__)
+
+
+def test_rest_speed_is_a_scene_parameter(monkeypatch):
+    with pytest.raises(ValueError, match="rest_speed must be in"):
+        JengaScene(rest_speed=0.0)
+    # A block sliding at 10 mm/s rests for a scene with a 20 mm/s rest speed, not for 5 mm/s.
+    for rest_speed, at_rest in ((0.005, False), (0.02, True)):
+        scene = JengaScene(physics=PhysicsConfig(), rest_speed=rest_speed)
+        try:
+            scene.reset(np.random.default_rng(0), 0, HOME)
+            b = scene.present_block(np.random.default_rng(0))
+            p.resetBaseVelocity(scene.blocks.bodies[b], (0.01, 0.0, 0.0), (0.0, 0.0, 0.0),
+                                physicsClientId=scene.world.client)
+            assert scene.all_at_rest() is at_rest
+        finally:
+            scene.close()
+    # The environment hands the scene its success definition's rest speed.
+    monkeypatch.setattr(jenga_tower, "CRITERIA", dataclasses.replace(jenga_tower.CRITERIA, rest_speed=0.0125))
+    env = JengaTowerEnv()
+    try:
+        assert env.scene.rest_speed == 0.0125
+    finally:
+        env.close()
 
 
 def test_world_physics_parameters():
@@ -173,7 +220,7 @@ def test_vacuum_far_from_blocks_holds_nothing():
         # Pressing the cup on the table with the vacuum on seals nothing either.
         drive(scene, np.array([-0.1, 0.2, 0.0]), True, max_steps=60)
         assert tool(scene)[2] < 0.003
-        assert scene.suction.held is None and not scene.suction.holding
+        assert scene.suction.held is None
         np.testing.assert_array_equal(scene.suction.state(), [1.0, 0.0])
         assert block_position(scene, b)[2] == pytest.approx(H / 2, abs=5e-4)
     finally:
@@ -187,7 +234,8 @@ def test_touching_a_block_with_the_vacuum_off_holds_nothing():
         top = block_position(scene, b) + [0, 0, H / 2]
         drive(scene, top + [0, 0, 0.04], False)
         drive(scene, top + [0, 0, -0.004], False, max_steps=40)
-        assert p.getContactPoints(bodyA=scene.arm.body, bodyB=scene.blocks.bodies[b], physicsClientId=scene.world.client)
+        assert p.getContactPoints(bodyA=scene.arm.body, bodyB=scene.blocks.bodies[b],
+                                  physicsClientId=scene.world.client)
         assert scene.suction.held is None
         drive(scene, top + [0, 0, 0.05], False)
         assert block_position(scene, b)[2] == pytest.approx(H / 2, abs=5e-4)
@@ -237,7 +285,8 @@ def test_side_contact_does_not_seal():
         drive(scene, np.array([-0.24, 0.2, 0.04]), False)
         drive(scene, np.array([-0.24, 0.2, 0.003]), True)
         drive(scene, np.array([-0.19, 0.2, 0.003]), True, max_steps=40)
-        contacts = p.getContactPoints(bodyA=scene.arm.body, bodyB=scene.blocks.bodies[b], physicsClientId=scene.world.client)
+        contacts = p.getContactPoints(bodyA=scene.arm.body, bodyB=scene.blocks.bodies[b],
+                                      physicsClientId=scene.world.client)
         moved = block_position(scene, b)[0] - (-0.2)
         assert contacts or moved > 0.005  # the cup did push the block
         assert scene.suction.held is None
@@ -373,7 +422,8 @@ def test_goal_is_clipped_to_joint_limits():
     scene, _ = new_scene()
     try:
         scene.arm.set_goal(np.array([5.0, -5.0, 5.0, -5.0, 5.0]))
-        np.testing.assert_allclose(scene.arm.goal, [SPEC.q_max[0], SPEC.q_min[1], SPEC.q_max[2], SPEC.q_min[3], SPEC.q_max[4]])
+        corner = [SPEC.q_max[0], SPEC.q_min[1], SPEC.q_max[2], SPEC.q_min[3], SPEC.q_max[4]]
+        np.testing.assert_allclose(scene.arm.goal, corner)
     finally:
         scene.close()
 
@@ -456,7 +506,7 @@ def test_after_a_release_every_block_is_dynamic_until_all_rest():
         assert max(speed for _, speed in log) > 0.05  # the block did fall
         # While anything moved, nothing was frozen.
         for n_frozen, speed in log:
-            if speed >= REST_SPEED:
+            if speed >= scene.rest_speed:
                 assert n_frozen == 0
         assert all(n == 0 for n, _ in log), "a block was frozen during the physics steps after a release"
         # Once all rest, the lower tower is frozen again.

@@ -24,7 +24,8 @@ def corners(center_xy, yaw, length=LENGTH, width=WIDTH):
     along = np.array([math.cos(yaw), math.sin(yaw)])
     across = np.array([-math.sin(yaw), math.cos(yaw)])
     c = np.asarray(center_xy, dtype=float)[:2]
-    return np.array([c + sa * length / 2 * along + sb * width / 2 * across for sa, sb in ((1, 1), (-1, 1), (-1, -1), (1, -1))])
+    signs = ((1, 1), (-1, 1), (-1, -1), (1, -1))
+    return np.array([c + sa * length / 2 * along + sb * width / 2 * across for sa, sb in signs])
 
 
 def sat_overlap(a, b):
@@ -310,7 +311,8 @@ def test_bad_gap(gap):
 
 @pytest.mark.parametrize(
     "kwargs, word",
-    [({"n_layers": 0}, "n_layers"), ({"blocks_per_layer": 0}, "blocks_per_layer"), ({"center": (float("nan"), 0.3)}, "center")],
+    [({"n_layers": 0}, "n_layers"), ({"blocks_per_layer": 0}, "blocks_per_layer"),
+     ({"center": (float("nan"), 0.3)}, "center")],
 )
 def test_bad_layout_parameters(kwargs, word):
     with pytest.raises(ValueError, match=word):

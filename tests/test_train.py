@@ -7,7 +7,6 @@ episodes (``steps_per_block: 40``, so HER can sample after ``learning_starts: 50
 from __future__ import annotations
 
 import json
-import os
 import shutil
 import signal
 import subprocess
@@ -26,7 +25,16 @@ torch.set_num_threads(1)
 import jenga_gym  # noqa: E402,F401
 from agents.evaluate import evaluate  # noqa: E402
 from agents.policies import load_model, load_policy  # noqa: E402
-from agents.training import OFF_POLICY, main, next_run_folder  # noqa: E402
+from agents.runs import next_run_folder, read_evaluations, write_evaluations  # noqa: E402
+from agents.training import (  # noqa: E402
+    DEFAULTS,
+    OFF_POLICY,
+    TrainConfig,
+    build_parser,
+    hyperparams_file,
+    load_hyperparams,
+    train_from_argv,
+)
 
 REPO = Path(__file__).resolve().parent.parent
 ENV = "JengaTower-v0"
@@ -90,7 +98,7 @@ def trained(log_folder, yamls):
     def get(algo: str) -> Path:
         if algo not in runs:
             extra = ("--n-envs", "1") if algo == "ppo" else ()
-            runs[algo] = main(_args(algo, log_folder, yamls[algo], 200, *extra))
+            runs[algo] = train_from_argv(_args(algo, log_folder, yamls[algo], 200, *extra))
         return runs[algo]
 
     return get
@@ -138,10 +146,90 @@ def test_smoke_run(algo, trained, log_folder):
 
 def test_run_folders_increment(trained, log_folder, yamls):
     first = trained("sac")
-    second = main(_args("sac", log_folder, yamls["sac"], 200))
+    second = train_from_argv(_args("sac", log_folder, yamls["sac"], 200))
     assert (first.name, second.name) == (f"{ENV}_1", f"{ENV}_2")
     assert second.parent == first.parent == log_folder / "sac"
     assert (second / f"{ENV}.zip").is_file()
+
+
+def _config(*argv: str) -> TrainConfig:
+    return TrainConfig.from_args(build_parser().parse_args(list(argv)))
+
+
+# -- the settings ----------------------------------------------------------------------------------
+def test_settings_flags_over_the_yaml_over_the_defaults(tmp_path):
+    conf = _write_yaml(tmp_path / "sac.yml", _tiny_hyperparams("sac", eval_episodes=2, n_envs=3, pretrain_epochs=5))
+    yaml_entry = yaml.safe_load(conf.read_text())[ENV]
+    from_yaml = _config("-conf", str(conf))
+    assert (from_yaml.n_timesteps, from_yaml.n_envs, from_yaml.eval_episodes, from_yaml.pretrain_epochs) == (
+        yaml_entry["n_timesteps"], 3, 2, 5)
+    assert from_yaml.env_kwargs == yaml_entry["env_kwargs"] and from_yaml.hyperparams == yaml_entry
+    flags = _config("-conf", str(conf), "-n", "7", "--n-envs", "1", "--eval-episodes", "1", "--pretrain-epochs", "0",
+                    "--env-kwargs", "start_layers:3")
+    assert (flags.n_timesteps, flags.n_envs, flags.eval_episodes, flags.pretrain_epochs) == (7, 1, 1, 0)
+    assert flags.env_kwargs == {**yaml_entry["env_kwargs"], "start_layers": 3}
+    bare_entry = {k: v for k, v in yaml_entry.items() if k not in ("n_timesteps", "n_envs", "eval_episodes",
+                                                                   "pretrain_epochs")}
+    bare = _config("-conf", str(_write_yaml(tmp_path / "bare.yml", bare_entry)))
+    assert {k: getattr(bare, k) for k in DEFAULTS} == DEFAULTS
+    with pytest.raises(AttributeError):  # frozen: a session's settings do not change under it
+        flags.seed = 1
+
+
+def test_settings_that_cannot_run_are_refused_before_a_run_folder(tmp_path, capsys):
+    for algo, entry, message in (("sac", {"n_envs": 0}, "n_envs must be an int >= 1, got 0"),
+                                 ("sac", {"bc_steps": 2}, "need demonstrations"),
+                                 ("ppo", {"hold_actor_steps": 10, "demos": "x"}, "need an off-policy algorithm"),
+                                 ("ppo", {"pretrain_epochs": 1, "demos": "x"}, "pretrain_epochs (behaviour cloning)")):
+        conf = _write_yaml(tmp_path / f"{algo}.yml", _tiny_hyperparams(algo, **entry))
+        with pytest.raises(SystemExit) as exc:
+            train_from_argv(_args(algo, tmp_path / "logs", conf, 100))
+        assert exc.value.code == 2 and message in capsys.readouterr().err
+    assert not list((tmp_path / "logs").glob("*/*_*"))
+
+
+def test_hyperparams_lookup_order(tmp_path, monkeypatch):
+    import agents
+    from agents import training
+
+    monkeypatch.chdir(tmp_path)
+    # Outside a checkout's root: the checkout's hyperparams/ (this test runs from one).
+    assert hyperparams_file("sac") == REPO / "hyperparams" / "sac.yml"
+    assert load_hyperparams("sac", ENV) == yaml.safe_load((REPO / "hyperparams" / "sac.yml").read_text())[ENV]
+    # ./hyperparams/ of the working directory first.
+    (tmp_path / "hyperparams").mkdir()
+    _write_yaml(tmp_path / "hyperparams" / "sac.yml", {"n_timesteps": 11})
+    assert load_hyperparams("sac", ENV) == {"n_timesteps": 11}
+    # An installed copy: neither of those, the YAMLs shipped as the package data agents.hyperparams.
+    monkeypatch.chdir(tmp_path / "hyperparams")
+    monkeypatch.setattr(training, "CHECKOUT_HYPERPARAMS", tmp_path / "not_a_checkout")
+    site = tmp_path / "site" / "agents"
+    (site / "hyperparams").mkdir(parents=True)
+    _write_yaml(site / "hyperparams" / "sac.yml", {"n_timesteps": 22})
+    monkeypatch.setattr(agents, "__path__", [str(site), *agents.__path__])
+    sys.modules.pop("agents.hyperparams", None)
+    try:
+        assert load_hyperparams("sac", ENV) == {"n_timesteps": 22}
+        with pytest.raises(FileNotFoundError, match=r"no hyperparameter file 'td3.yml' in .*give one with -conf"):
+            load_hyperparams("td3", ENV)
+    finally:
+        sys.modules.pop("agents.hyperparams", None)
+    # A given path is read as given, wherever it is.
+    assert load_hyperparams("ppo", ENV, tmp_path / "hyperparams" / "sac.yml") == {"n_timesteps": 11}
+
+
+def test_evaluations_file_round_trip_leaves_no_open_handle(tmp_path):
+    import gc
+    import warnings
+
+    assert read_evaluations(tmp_path) == ([], [])
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        write_evaluations(tmp_path, [0, 500], [[0.0, 1.0], [1.0, 1.0]])
+        assert read_evaluations(tmp_path) == ([0, 500], [[0.0, 1.0], [1.0, 1.0]])
+        gc.collect()
+    assert not [w for w in caught if issubclass(w.category, ResourceWarning)]
+    assert [p.name for p in tmp_path.iterdir()] == ["evaluations.npz"]  # the temporary was renamed over it
 
 
 def test_next_run_folder(tmp_path):
@@ -156,15 +244,19 @@ def test_next_run_folder(tmp_path):
 
 # -- resume ----------------------------------------------------------------------------------------
 def test_resume_continues_steps_and_buffer(tmp_path, yamls, capsys):
-    run = main(_args("sac", tmp_path, yamls["sac"], 200))
+    run = train_from_argv(_args("sac", tmp_path, yamls["sac"], 200))
     assert _progress(run) == 200
     first_buffer = _buffer_size(run)
     assert first_buffer == 200
     config_before = (run / "config.yml").read_text()
     capsys.readouterr()
+    # A resumed run's settings are its own config.yml, whatever the flags other than -n say.
+    resumed = _config("--resume", str(run), "--algo", "td3", "--seed", "9", "--eval-episodes", "5", "-n", "400")
+    assert resumed.resume == run and resumed.n_timesteps == 400
+    assert resumed.run_settings() == {**yaml.safe_load(config_before), "n_timesteps": 400}
 
-    again = main(["--resume", str(run), "-n", "400", "--eval-freq", "0", "--eval-episodes", "1", "--save-freq", "100",
-                  "--final-eval-episodes", "0", "--no-progress"])
+    again = train_from_argv(["--resume", str(run), "-n", "400", "--eval-freq", "0", "--eval-episodes", "1",
+                             "--save-freq", "100", "--final-eval-episodes", "0", "--no-progress"])
     out = capsys.readouterr().out
     assert again == run
     assert f"resuming {run} at 200 steps" in out
@@ -177,14 +269,16 @@ def test_resume_continues_steps_and_buffer(tmp_path, yamls, capsys):
     assert yaml.safe_load((run / "timing.yml").read_text())["num_timesteps"] == 400
 
     # Resuming a finished run (given by its model file) trains no further.
-    main(["--resume", str(run / f"{ENV}.zip"), "--eval-freq", "0", "--final-eval-episodes", "0", "--no-progress"])
+    train_from_argv(["--resume", str(run / f"{ENV}.zip"), "--eval-freq", "0", "--final-eval-episodes", "0",
+                     "--no-progress"])
     assert "resuming" in capsys.readouterr().out
     assert _progress(run) == 400
 
 
 def test_resume_reads_the_algorithm_of_the_run(trained, tmp_path):
     run = shutil.copytree(trained("td3"), tmp_path / "td3" / f"{ENV}_1")
-    main(["--resume", str(run), "-n", "300", "--eval-freq", "0", "--final-eval-episodes", "0", "--no-progress"])
+    train_from_argv(["--resume", str(run), "-n", "300", "--eval-freq", "0", "--final-eval-episodes", "0",
+                     "--no-progress"])
     assert _progress(run) == 300
     assert type(load_model(run / f"{ENV}.zip")).__name__ == "TD3"
 
@@ -192,7 +286,7 @@ def test_resume_reads_the_algorithm_of_the_run(trained, tmp_path):
 # -- demonstrations --------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def demos(tmp_path_factory):
-    from agents.demos import record_demos
+    from agents.recording import record_demos
 
     path = tmp_path_factory.mktemp("demos") / "scripted"
     rec = record_demos(2, env_kwargs={"start_layers": 17}, path_or_id=path, progress=False)
@@ -202,7 +296,7 @@ def demos(tmp_path_factory):
 
 def test_demos_seed_the_buffer_and_pretrain(demos, tmp_path, yamls, capsys):
     path, rec = demos
-    run = main(_args("sac", tmp_path, yamls["sac"], 200, "--demos", str(path), "--pretrain-epochs", "1"))
+    run = train_from_argv(_args("sac", tmp_path, yamls["sac"], 200, "--demos", str(path), "--pretrain-epochs", "1"))
     out = capsys.readouterr().out
     assert f"demonstrations: 2 episodes from {path}" in out
     assert f"replay buffer seeded with {rec.transitions} demonstration transitions" in out
@@ -221,14 +315,14 @@ def test_demos_of_the_yaml_are_recorded_when_missing(tmp_path, capsys):
     path = tmp_path / "dart"
     spec = {"path": str(path), "episodes": 1, "noise": 0.3, "suction_flip": 0.02, "seed": 3}
     conf = _write_yaml(tmp_path / "sac.yml", _tiny_hyperparams("sac", demos=spec, pretrain_epochs=1))
-    main(_args("sac", tmp_path, conf, 60))
+    train_from_argv(_args("sac", tmp_path, conf, 60))
     out = capsys.readouterr().out
     assert f"recording 1 expert episodes into {path}" in out and "replay buffer seeded with 40" in out
-    from agents.demos import load_demos
+    from agents.dataset import load_demos
 
     (episode,) = load_demos(path)
     assert episode.infos["expert_action"].shape == (41, 5)  # a DART recording: labels beside actions
-    main(_args("sac", tmp_path, conf, 60))  # the second run reuses the dataset
+    train_from_argv(_args("sac", tmp_path, conf, 60))  # the second run reuses the dataset
     out = capsys.readouterr().out
     assert "recording" not in out and "replay buffer seeded with 40" in out
 
@@ -236,14 +330,15 @@ def test_demos_of_the_yaml_are_recorded_when_missing(tmp_path, capsys):
 def test_demo_anchor_from_the_yaml(demos, tmp_path, capsys):
     path, rec = demos
     conf = _write_yaml(tmp_path / "sac.yml", _tiny_hyperparams("sac", hold_actor_steps=100, bc_steps=1))
-    run = main(_args("sac", tmp_path, conf, 150, "--demos", str(path), "--pretrain-epochs", "1"))
+    run = train_from_argv(_args("sac", tmp_path, conf, 150, "--demos", str(path), "--pretrain-epochs", "1"))
     assert _progress(run) == 150
     assert (run / "demos_timing.yml").exists()
     for algo, extra, message in (("sac", [], "need demonstrations"), ("ppo", ["--demos", str(path)], "off-policy")):
         conf = _write_yaml(tmp_path / f"{algo}_bad.yml", _tiny_hyperparams(algo, hold_actor_steps=10))
         with pytest.raises(SystemExit) as exc:
-            main(_args(algo, tmp_path, conf, 100, *extra))
+            train_from_argv(_args(algo, tmp_path, conf, 100, *extra))
         assert exc.value.code == 2 and message in capsys.readouterr().err
+    assert sorted(p.relative_to(tmp_path).as_posix() for p in tmp_path.glob("*/*_*")) == [f"sac/{ENV}_1"]
 
 
 def test_yaml_names_the_features_extractor(tmp_path, capsys):
@@ -251,11 +346,11 @@ def test_yaml_names_the_features_extractor(tmp_path, capsys):
 
     hp = _tiny_hyperparams("sac")
     hp["policy_kwargs"]["features_extractor_class"] = "agents.features.JengaFeatures"
-    run = main(_args("sac", tmp_path, _write_yaml(tmp_path / "ok.yml", hp), 60))
+    run = train_from_argv(_args("sac", tmp_path, _write_yaml(tmp_path / "ok.yml", hp), 60))
     assert isinstance(load_model(run / f"{ENV}.zip").actor.features_extractor, JengaFeatures)
     hp["policy_kwargs"]["features_extractor_class"] = "agents.features.NoSuchThing"
     with pytest.raises(SystemExit) as exc:
-        main(_args("sac", tmp_path, _write_yaml(tmp_path / "bad.yml", hp), 60))
+        train_from_argv(_args("sac", tmp_path, _write_yaml(tmp_path / "bad.yml", hp), 60))
     assert exc.value.code == 2
     assert "cannot import 'agents.features.NoSuchThing': give it as package.module.Name" in capsys.readouterr().err
 
@@ -270,7 +365,7 @@ def yaml_vs_flags(demos, tmp_path_factory):
     conf = _write_yaml(folder / "sac.yml", _tiny_hyperparams("sac", pretrain_epochs=3, eval_episodes=2))
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
-        run = main(_args("sac", folder, conf, 200, "--demos", str(demos[0]), "--pretrain-epochs", "1")
+        run = train_from_argv(_args("sac", folder, conf, 200, "--demos", str(demos[0]), "--pretrain-epochs", "1")
                    + ["--eval-episodes", "1"])
     return run, out.getvalue()
 
@@ -289,7 +384,7 @@ def test_eval_episodes_flag_wins_over_yaml(yaml_vs_flags):
 def test_final_comparison_with_the_scripted_expert(tmp_path, yamls, capsys):
     args = _args("sac", tmp_path, yamls["sac"], 200)
     args[args.index("--final-eval-episodes") + 1] = "2"
-    run = main(args + ["--eval-seed", "3"])
+    run = train_from_argv(args + ["--eval-seed", "3"])
     out = capsys.readouterr().out
     assert "evaluating the learned policy beside the scripted expert on 2 seeds" in out
     model = str(run / f"{ENV}.zip")
@@ -308,7 +403,7 @@ def test_final_comparison_with_the_scripted_expert(tmp_path, yamls, capsys):
 def test_final_comparison_of_ppo(tmp_path, yamls):
     args = _args("ppo", tmp_path, yamls["ppo"], 64, "--n-envs", "1")
     args[args.index("--final-eval-episodes") + 1] = "1"
-    run = main(args)
+    run = train_from_argv(args)
     assert (run / "comparison" / "results.json").is_file()
 
 
@@ -325,7 +420,7 @@ def test_train_py_with_two_envs(tmp_path, yamls):
 
 
 def test_in_process_training_with_two_envs(tmp_path, yamls):
-    run = main(_args("ppo", tmp_path, yamls["ppo"], 128, "--n-envs", "2"))
+    run = train_from_argv(_args("ppo", tmp_path, yamls["ppo"], 128, "--n-envs", "2"))
     assert _progress(run) == 128
 
 
@@ -341,12 +436,13 @@ def test_interrupt_saves_and_exits_cleanly(sig, tmp_path, yamls):
                             stderr=subprocess.PIPE, text=True,
                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
+        # Wait for learn() itself (its TensorBoard log), not the set-up before it, which a loaded machine slows.
         deadline = time.monotonic() + 120
-        while not (run / "config.yml").exists():
+        while not any((run / "tb").rglob("events.out.tfevents.*")):
             assert proc.poll() is None, proc.communicate()
-            assert time.monotonic() < deadline, "no config.yml after 120 s"
+            assert time.monotonic() < deadline, "training did not start within 120 s"
             time.sleep(0.2)
-        time.sleep(8 if sig == signal.SIGINT else 6)
+        time.sleep(3)
         assert proc.poll() is None, proc.communicate()
         proc.send_signal(sig)
         out, err = proc.communicate(timeout=60)
@@ -388,7 +484,7 @@ def test_bad_arguments(argv, message, tmp_path, capsys):
     message = message.replace("{tmp}", str(tmp_path))
     logs = tmp_path / "logs"
     with pytest.raises(SystemExit) as info:
-        main(["-f", str(logs), "--no-progress", *argv])
+        train_from_argv(["-f", str(logs), "--no-progress", *argv])
     assert info.value.code == 2
     err = capsys.readouterr().err
     assert message in err
@@ -397,7 +493,8 @@ def test_bad_arguments(argv, message, tmp_path, capsys):
 
 
 def test_bad_arguments_on_the_command_line(tmp_path):
-    for argv, message in ((["--algo", "foo"], "invalid choice"), (["-conf", str(tmp_path / "missing.yml")], "does not exist")):
+    for argv, message in ((["--algo", "foo"], "invalid choice"),
+                          (["-conf", str(tmp_path / "missing.yml")], "does not exist")):
         proc = subprocess.run([sys.executable, "train.py", "-f", str(tmp_path / "logs"), *argv], cwd=REPO,
                               capture_output=True, text=True, timeout=120)
         assert proc.returncode == 2, proc.stderr
@@ -415,7 +512,8 @@ def test_learning_curves_of_several_runs(tmp_path, capsys):
         np.savez(tmp_path / name / "evaluations.npz", timesteps=np.array([0, 500, 1000]), successes=successes)
     steps, successes = load_curve(tmp_path / "b")
     assert steps.tolist() == [0, 500, 1000] and successes.shape == (3, 20)
-    out = curves([f"A={tmp_path / 'a'}", f"B={tmp_path / 'b'}", "--output", str(tmp_path / "c.png")])
+    out = tmp_path / "c.png"
+    assert curves([f"A={tmp_path / 'a'}", f"B={tmp_path / 'b'}", "--output", str(out)]) == 0
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and "wrote" in capsys.readouterr().out
     for bad, message in (([f"{tmp_path / 'a'}"], "expected LABEL=RUN_DIR"), ([f"X={tmp_path}"], "no evaluations.npz")):
         with pytest.raises(SystemExit):
@@ -428,7 +526,8 @@ def test_exported_model_acts_like_the_trained_one(algo, trained, tmp_path, capsy
     from agents.policies import main as export
 
     source = trained(algo) / f"{ENV}.zip"
-    out = export([str(source), str(tmp_path / "m.zip")])
+    out = tmp_path / "m.zip"
+    export([str(source), str(out)])
     assert "wrote" in capsys.readouterr().out and out.stat().st_size < source.stat().st_size
     original, copy = load_model(source), load_model(out)
     env = gym.make(ENV, start_layers=17, steps_per_block=EPISODE_STEPS)
@@ -437,7 +536,8 @@ def test_exported_model_acts_like_the_trained_one(algo, trained, tmp_path, capsy
     finally:
         env.close()
     for o in obs:
-        np.testing.assert_array_equal(copy.predict(o, deterministic=True)[0], original.predict(o, deterministic=True)[0])
+        np.testing.assert_array_equal(copy.predict(o, deterministic=True)[0],
+                                      original.predict(o, deterministic=True)[0])
     with pytest.raises(SystemExit) as exc:
         export([str(tmp_path / "missing.zip"), str(tmp_path / "x.zip")])
     assert exc.value.code == 2 and "does not exist" in capsys.readouterr().err

@@ -1,6 +1,5 @@
 """The generated URDF: committed copy is current, and PyBullet's tool pose equals forward kinematics."""
 
-from pathlib import Path
 import xml.etree.ElementTree as ET
 
 import numpy as np

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from typing import Any
 
@@ -9,7 +10,14 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from jenga_gym.kinematics import ArmSpec, UnreachableError, forward_kinematics, inverse_kinematics
+from jenga_gym.kinematics import (
+    ArmSpec,
+    UnreachableError,
+    forward_kinematics,
+    frame_yaw,
+    inverse_kinematics,
+    q5_for_heading,
+)
 from jenga_gym.sim.config import PhysicsConfig
 from jenga_gym.sim.scene import FeederConfig, JengaScene
 from jenga_gym.success import CRITERIA, block_yaw, goal_errors, placement_errors
@@ -29,7 +37,9 @@ _MAX_LEAD = 0.04
 _MAX_JOINT_LEAD = 0.25  # rad
 _Z_MIN = 0.0  # m: the cup face may touch the table
 _HOME_TOOL = (-0.09, 0.24, 0.30)  # m: above, between the feeder and the tower
-_STEPS_PER_BLOCK = 200  # ~8.3 s at 24 Hz; the scripted expert needs about 110
+# ~8.3 s at 24 Hz; the scripted expert takes ~100 steps per block (~111 over the whole build, results/)
+_STEPS_PER_BLOCK = 200
+_MAX_REWARD_WEIGHT = 100.0  # the dense reward's weights are in [0, this]
 _TOP_SLOTS = 6  # the target's layer and the one below it, as seen in the observation
 
 OBSERVATION_LAYOUT: tuple[tuple[str, int], ...] = (
@@ -126,8 +136,41 @@ class JengaTowerEnv(gym.Env):
     when the goal asks for it:
 
     - ``"sparse"``: 0 when the block counts, else -1.
-    - ``"dense"``: ``-|p_block - p_goal| - 0.01 yaw_error - 0.5 reach`` plus 1 when the block
-      counts; ``reach`` is the tool's distance to the block's top while the block is not held.
+    - ``"dense"``: ``-|p_block - p_goal| - dense_yaw_weight yaw_error - dense_reach_weight reach``
+      plus 1 when the block counts (m, rad, m; the yaw error is half-turn symmetric, in
+      [0, 90 deg]); ``reach`` is the tool's distance to the block's top while the block is not
+      held, 0 while it is.
+
+    ``info`` (of every step, and of the reset) holds the reward's terms, which add up to it:
+
+    ===============  ==========================  =================================
+    info key         sparse                      dense
+    ===============  ==========================  =================================
+    reward_distance  0                           ``-|p_block - p_goal|``
+    reward_yaw       0                           ``-dense_yaw_weight yaw_error``
+    reward_reach     0                           ``-dense_reach_weight reach``
+    reward_placed    0 when it counts, else -1   1 when it counts, else 0
+    ===============  ==========================  =================================
+
+    **Starting state** (``reset(seed, options)``). Every reset builds a fresh PyBullet world, so an
+    episode depends only on the arguments, the seed and the options:
+
+    - the arm at its home pose, at rest: the tool pointing down 0.30 m above the table at
+      (-0.09, 0.24) m, between the feeder and the tower, q5 = 0; the vacuum off;
+    - the tower's first ``start_layers`` layers built (``"random"``: uniform over the layers that
+      leave room for the episode's blocks; ``options={"start_layers": k}`` overrides it for one
+      episode), each block up to 0.3 mm off its slot in x-y and 0.3 deg in yaw, settled for 0.05 s;
+    - the episode's first block lying flat at the feeder (by default centre (-0.25, 0.25) m, long
+      axis pointing at the arm's base) with uniform jitter of up to ``jitter_xy`` (10 mm) in x and
+      y and ``jitter_yaw`` (15 deg) in yaw. Each later block of the episode arrives there the same
+      way at the start of the step after its predecessor was placed;
+    - with probability ``start_held`` (``options={"start_held": True}`` always, ``False`` never)
+      the block starts in the cup instead, 2-6 cm above its slot (lower where the arm cannot reach
+      that high), up to 2 cm off in x-y and 10 deg in yaw, the cup turned up to 45 deg on it, and
+      the arm at that pose instead of the home pose;
+    - every random draw comes from ``np_random``, seeded by ``reset(seed=...)``, in this order: the
+      start layers (when random), the built blocks' offsets, the ``start_held`` draw (unless the
+      option decides), then the feeder jitter or the held pose. The same seed gives the same episode.
 
     **Termination**: all the episode's blocks placed (and, when that completes the 54-block
     tower, the tower standing for 2 s with every block dynamic), or a collapse (a tower block
@@ -143,15 +186,30 @@ class JengaTowerEnv(gym.Env):
                           (uniform over those leaving room for the episode's blocks)
     reward_type           ``"sparse"`` (default) or ``"dense"``
     render_mode           ``None``, ``"rgb_array"`` or ``"human"`` (PyBullet GUI)
-    feeder_jitter_xy      feeder position jitter half-width (m), default 0.01
-    feeder_jitter_yaw     feeder yaw jitter half-width (rad), default 15 deg
-    physics               ``"fast"`` (default), ``"full"``, ``"precise"`` or a PhysicsConfig
+    feeder_jitter_xy      shorthand replacing ``feeder``'s ``jitter_xy``: position jitter
+                          half-width (m) in [0, 0.03]; default None: the feeder's (0.01)
+    feeder_jitter_yaw     shorthand replacing ``feeder``'s ``jitter_yaw``: yaw jitter
+                          half-width (rad) in [0, 45 deg]; default None: the feeder's (15 deg)
+    physics               ``"fast"`` (default), ``"full"``, ``"precise"``, a ``PhysicsConfig``
+                          or a dict of its fields
     steps_per_block       time limit per block of the episode, default 200 (8.3 s)
     start_held            curriculum: probability that an episode starts with its first block
                           already in the cup, 2-6 cm above its slot (default 0: from the feeder;
                           ``reset(options={"start_held": True})`` forces it)
     render_size           (width, height) of ``rgb_array`` frames, default (480, 480)
+    spec                  the arm, default ``ArmSpec()``
+    layout                the tower, default ``TowerLayout()``
+    feeder                the pick station, configured like ``physics``: ``None`` (default
+                          ``FeederConfig()``), a ``FeederConfig`` or a dict of its fields
+                          (``position``, ``yaw``, ``jitter_xy``, ``jitter_yaw``; m and rad)
+    dense_yaw_weight      dense reward lost per rad of yaw error, in [0, 100], default 0.01
+    dense_reach_weight    dense reward lost per m of reach, in [0, 100], default 0.5
     ====================  ===========================================================
+
+    Every argument but ``spec`` and ``layout`` has a JSON form (a string, a number, a list or a
+    dict of fields), so the ``EnvSpec`` of a ``gym.make`` round-trips through JSON and rl-zoo's
+    ``env_kwargs`` reach every setting; ``PhysicsConfig`` and ``FeederConfig`` objects are for
+    Python callers.
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 24}
@@ -163,14 +221,18 @@ class JengaTowerEnv(gym.Env):
         start_layers: int | str = "random",
         reward_type: str = "sparse",
         render_mode: str | None = None,
-        feeder_jitter_xy: float = 0.01,
-        feeder_jitter_yaw: float = math.radians(15.0),
-        physics: str | PhysicsConfig = "fast",
+        feeder_jitter_xy: float | None = None,
+        feeder_jitter_yaw: float | None = None,
+        physics: str | PhysicsConfig | dict[str, Any] = "fast",
         steps_per_block: int = _STEPS_PER_BLOCK,
         start_held: float = 0.0,
         render_size: tuple[int, int] = (480, 480),
         spec: ArmSpec | None = None,
         layout: TowerLayout | None = None,
+        *,
+        feeder: FeederConfig | dict[str, Any] | None = None,
+        dense_yaw_weight: float = 0.01,
+        dense_reach_weight: float = 0.5,
     ):
         if action_mode not in ACTION_SCALES:
             raise ValueError(f"action_mode must be one of {sorted(ACTION_SCALES)}, got {action_mode!r}")
@@ -180,29 +242,35 @@ class JengaTowerEnv(gym.Env):
             raise ValueError(f"render_mode must be None, 'rgb_array' or 'human', got {render_mode!r}")
         self.layout = layout or TowerLayout()
         n = self.layout.n_blocks
-        if isinstance(blocks_per_episode, bool) or not (isinstance(blocks_per_episode, (int, np.integer)) and 1 <= blocks_per_episode <= n):
+        if not _int_in(blocks_per_episode, 1, n):
             raise ValueError(f"blocks_per_episode must be an int in [1, {n}], got {blocks_per_episode!r}")
         max_layers = (n - blocks_per_episode) // self.layout.blocks_per_layer
-        if start_layers != "random" and (
-            isinstance(start_layers, bool) or not isinstance(start_layers, (int, np.integer)) or not 0 <= start_layers <= max_layers
-        ):
+        if start_layers != "random" and not _int_in(start_layers, 0, max_layers):
             raise ValueError(
                 f"start_layers must be 'random' or an int in [0, {max_layers}] for blocks_per_episode="
                 f"{blocks_per_episode}, got {start_layers!r}"
             )
-        if isinstance(steps_per_block, bool) or not (isinstance(steps_per_block, (int, np.integer))
-                                                     and 1 <= steps_per_block <= 100_000):
+        if not _int_in(steps_per_block, 1, 100_000):
             raise ValueError(f"steps_per_block must be an int in [1, 100000], got {steps_per_block!r}")
-        if not (len(render_size) == 2 and all(isinstance(v, (int, np.integer)) and not isinstance(v, bool)
-                                              and 16 <= v <= 4096 for v in render_size)):
+        if not (len(render_size) == 2 and all(_int_in(v, 16, 4096) for v in render_size)):
             raise ValueError(f"render_size must be (width, height) with ints in [16, 4096], got {render_size!r}")
-        if isinstance(start_held, bool) or not (isinstance(start_held, (int, float)) and 0.0 <= start_held <= 1.0):
+        if not _number_in(start_held, 0.0, 1.0):
             raise ValueError(f"start_held must be a probability in [0, 1], got {start_held!r}")
+        for name, weight in (("dense_yaw_weight", dense_yaw_weight), ("dense_reach_weight", dense_reach_weight)):
+            if not _number_in(weight, 0.0, _MAX_REWARD_WEIGHT):
+                raise ValueError(f"{name} must be a number in [0, {_MAX_REWARD_WEIGHT:g}], got {weight!r}")
         self.start_held = float(start_held)
+        self.dense_yaw_weight = float(dense_yaw_weight)
+        self.dense_reach_weight = float(dense_reach_weight)
         if isinstance(physics, str):
             physics = PhysicsConfig.preset(physics)
-        elif not isinstance(physics, PhysicsConfig):
-            raise ValueError(f"physics must be 'fast', 'full', 'precise' or a PhysicsConfig, got {physics!r}")
+        else:
+            physics = _config(physics, PhysicsConfig, "physics",
+                              "'fast', 'full', 'precise' or a PhysicsConfig (or a dict of its fields)")
+        feeder = FeederConfig() if feeder is None else _config(
+            feeder, FeederConfig, "feeder", "None, a FeederConfig or a dict of its fields")
+        jitter = {"jitter_xy": feeder_jitter_xy, "jitter_yaw": feeder_jitter_yaw}
+        feeder = dataclasses.replace(feeder, **{k: v for k, v in jitter.items() if v is not None})
         self.action_mode = action_mode
         self.blocks_per_episode = int(blocks_per_episode)
         self.start_layers = start_layers
@@ -213,10 +281,9 @@ class JengaTowerEnv(gym.Env):
         self.max_episode_steps = int(steps_per_block) * self.blocks_per_episode
         self.spec_arm = spec or ArmSpec()
         self.criteria = CRITERIA
-        self.scene = JengaScene(
-            self.spec_arm, self.layout, physics,
-            FeederConfig(jitter_xy=feeder_jitter_xy, jitter_yaw=feeder_jitter_yaw), gui=render_mode == "human",
-        )
+        # The scene refreezes the tower once every block is slower than the success definition's rest speed.
+        self.scene = JengaScene(self.spec_arm, self.layout, physics, feeder, gui=render_mode == "human",
+                                rest_speed=self.criteria.rest_speed)
         self.home_q = inverse_kinematics(_HOME_TOOL, None, spec=self.spec_arm)
         self._scale = ACTION_SCALES[action_mode]
         self._q_min = np.array(self.spec_arm.q_min)
@@ -244,8 +311,9 @@ class JengaTowerEnv(gym.Env):
         layers = options.get("start_layers", self.start_layers)
         if layers == "random":
             layers = int(rng.integers(0, self.max_start_layers + 1))
-        elif isinstance(layers, bool) or not (isinstance(layers, (int, np.integer)) and 0 <= layers <= self.max_start_layers):
-            raise ValueError(f"options['start_layers'] must be 'random' or an int in [0, {self.max_start_layers}], got {layers!r}")
+        elif not _int_in(layers, 0, self.max_start_layers):
+            raise ValueError(
+                f"options['start_layers'] must be 'random' or an int in [0, {self.max_start_layers}], got {layers!r}")
         self.layers_at_start = int(layers)
         built = self.layers_at_start * self.layout.blocks_per_layer
         self.scene.reset(rng, built, self.home_q)
@@ -261,7 +329,10 @@ class JengaTowerEnv(gym.Env):
         self._reset_done = True
         self._read_state()
         judged = self._judge()
-        return self._observation(judged["block_settled"]), self._info(judged)
+        obs = self._observation(judged["block_settled"])
+        info = self._info(judged)
+        self._add_reward_terms(obs, info)  # the reset's info has the step's keys
+        return obs, info
 
     def step(self, action):
         if not self._reset_done:
@@ -298,7 +369,7 @@ class JengaTowerEnv(gym.Env):
         truncated = not terminated and self._steps >= self.max_episode_steps
         obs = self._observation(judged["block_settled"])
         info = self._info(judged)
-        reward = float(self.compute_reward(obs["achieved_goal"], obs["desired_goal"], info))
+        reward = self._add_reward_terms(obs, info)
         if self.render_mode == "human":
             self.render()
         return obs, reward, terminated, truncated, info
@@ -306,18 +377,32 @@ class JengaTowerEnv(gym.Env):
     def compute_reward(self, achieved_goal, desired_goal, info) -> np.ndarray | float:
         """Reward of reaching ``achieved_goal`` when ``desired_goal`` was asked, vectorised over a
         leading batch (``info`` a dict, or a sequence of dicts as HerReplayBuffer passes)."""
+        reward = _total(self._reward_terms(achieved_goal, desired_goal, info))
+        return reward if np.ndim(reward) else float(reward)
+
+    def _reward_terms(self, achieved_goal, desired_goal, info) -> dict[str, np.ndarray]:
+        """The reward's terms (the ``reward_*`` keys of ``info``), vectorised like ``compute_reward``."""
         achieved_goal, desired_goal = np.asarray(achieved_goal), np.asarray(desired_goal)
         xy, z, yaw = goal_errors(achieved_goal, desired_goal)
         # A goal asking for a settled block needs one; a relabelled goal of a held block does not.
         settled = (achieved_goal[..., 5] >= 0.5) | (desired_goal[..., 5] < 0.5)
-        counts = self.criteria.within(xy, z, yaw) & settled
+        counts = (self.criteria.within(xy, z, yaw) & settled).astype(np.float64)
         if self.reward_type == "sparse":
-            reward = counts.astype(np.float64) - 1.0
-        else:
-            reach = _info_field(info, "reach_distance", np.shape(xy))
-            distance = np.sqrt(xy * xy + z * z)
-            reward = -distance - 0.01 * yaw - 0.5 * reach + counts.astype(np.float64)
-        return reward if np.ndim(reward) else float(reward)
+            zero = np.zeros_like(counts)
+            return {"reward_distance": zero, "reward_yaw": zero, "reward_reach": zero, "reward_placed": counts - 1.0}
+        reach = _info_field(info, "reach_distance", np.shape(xy))
+        return {
+            "reward_distance": -np.sqrt(xy * xy + z * z),
+            "reward_yaw": -(self.dense_yaw_weight * yaw),
+            "reward_reach": -(self.dense_reach_weight * reach),
+            "reward_placed": counts,
+        }
+
+    def _add_reward_terms(self, obs: dict[str, np.ndarray], info: dict[str, Any]) -> float:
+        """Put the reward's terms for ``obs`` into ``info``. :return: the reward, as ``compute_reward`` has it"""
+        terms = self._reward_terms(obs["achieved_goal"], obs["desired_goal"], info)
+        info.update({key: float(value) for key, value in terms.items()})
+        return float(_total(terms))
 
     def render(self):
         if self.render_mode == "rgb_array":
@@ -448,8 +533,7 @@ class JengaTowerEnv(gym.Env):
         new[2] = max(new[2], _Z_MIN)
         q = self._reachable_q(target, new)
         yaw = goal_yaw + delta[3]
-        q5 = math.remainder(math.pi / 2 + q[0] - yaw, 2 * math.pi)
-        q[4] = min(max(q5, self._q_min[4]), self._q_max[4])
+        q[4] = q5_for_heading(q[0], yaw, self.spec_arm)
         return q
 
     def _goal_pose(self) -> tuple[np.ndarray, float]:
@@ -458,7 +542,7 @@ class JengaTowerEnv(gym.Env):
         cached = self._goal_cache
         if cached is None or not np.array_equal(cached[0], goal):
             T = forward_kinematics(goal, self.spec_arm)
-            cached = self._goal_cache = (goal.copy(), T[:3, 3].copy(), math.atan2(T[1, 0], T[0, 0]))
+            cached = self._goal_cache = (goal.copy(), T[:3, 3].copy(), frame_yaw(T))
         return cached[1], cached[2]
 
     def _reachable_q(self, start: np.ndarray, end: np.ndarray) -> np.ndarray:
@@ -518,6 +602,37 @@ class JengaTowerEnv(gym.Env):
             out[k, 0] = 1.0
             out[k, 1:] = self._positions[self._slot_block[slot]] - self._slot_centres[slot]
         return out.ravel()
+
+
+def _total(terms: dict[str, np.ndarray]) -> np.ndarray:
+    """The sum of the reward's terms, always in the same order (so a step's reward and
+    ``compute_reward`` agree to the last bit)."""
+    return terms["reward_distance"] + terms["reward_yaw"] + terms["reward_reach"] + terms["reward_placed"]
+
+
+def _int_in(value: Any, lo: int, hi: int) -> bool:
+    """An int (numpy's too, not a bool) in [lo, hi]."""
+    return isinstance(value, (int, np.integer)) and not isinstance(value, bool) and lo <= value <= hi
+
+
+def _number_in(value: Any, lo: float, hi: float) -> bool:
+    """A real number (not a bool) in [lo, hi]; NaN is not."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        return False
+    return lo <= value <= hi
+
+
+def _config(value: Any, cls: type, name: str, accepted: str) -> Any:
+    """``value`` as a ``cls`` dataclass: itself, or made from a dict of its fields (as JSON kwargs give)."""
+    if isinstance(value, cls):
+        return value
+    if isinstance(value, dict):
+        fields = sorted(f.name for f in dataclasses.fields(cls))
+        unknown = sorted(set(value) - set(fields), key=str)
+        if unknown:
+            raise ValueError(f"{name} has no field {unknown[0]!r}; its fields are {fields}")
+        return cls(**value)
+    raise ValueError(f"{name} must be {accepted}, got {value!r}")
 
 
 def _info_field(info, key: str, shape: tuple[int, ...]) -> np.ndarray:

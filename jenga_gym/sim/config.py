@@ -57,7 +57,8 @@ class PhysicsConfig:
             raise ValueError(f"dynamic_layers must be None or an int >= 1, got {self.dynamic_layers!r}")
         if self.free_air_iterations is not None and not (
                 isinstance(self.free_air_iterations, int) and 1 <= self.free_air_iterations <= 500):
-            raise ValueError(f"free_air_iterations must be None or an int in [1, 500], got {self.free_air_iterations!r}")
+            raise ValueError(
+                f"free_air_iterations must be None or an int in [1, 500], got {self.free_air_iterations!r}")
         if not (math.isfinite(self.gravity) and 0.0 <= self.gravity <= 20.0):
             raise ValueError(f"gravity must be in [0, 20] m/s^2, got {self.gravity!r}")
 
@@ -72,7 +73,7 @@ class PhysicsConfig:
         return self.substeps * self.time_step
 
     @classmethod
-    def preset(cls, name: str) -> "PhysicsConfig":
+    def preset(cls, name: str) -> PhysicsConfig:
         """Named fidelity presets: ``"fast"`` (default), ``"full"`` (no freezing), ``"precise"``
         (1/1000 s, no freezing: a perfect tower drifts 0.29 mm in 10 s instead of 0.75 mm)."""
         presets = {

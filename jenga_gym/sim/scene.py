@@ -13,12 +13,10 @@ from jenga_gym.sim.blocks import Blocks
 from jenga_gym.sim.config import PhysicsConfig
 from jenga_gym.sim.suction import Suction
 from jenga_gym.sim.world import World
-from jenga_gym.success import CRITERIA
 from jenga_gym.tower import TowerLayout
 
-__all__ = ["FeederConfig", "JengaScene", "REST_SPEED"]
+__all__ = ["FeederConfig", "JengaScene"]
 
-REST_SPEED = CRITERIA.rest_speed  # m/s: a block slower than this rests
 _REST_ANGULAR_SPEED = 0.1  # rad/s: 3.75 mm/s at a block's end
 # Seeded noise of the blocks of a pre-built tower: well inside the 0.8 mm gap.
 _BUILT_NOISE_XY = 0.0003
@@ -27,6 +25,13 @@ _SETTLE_TIME = 0.05  # s of physics letting a pre-built tower's contacts form
 # m around a held block inside which another body brings back the full solver iterations:
 # more than a control step's travel at full speed (0.36 m/s x 1/24 s = 15 mm).
 _FREE_AIR_MARGIN = 0.02
+
+
+def _is_finite(value) -> bool:
+    """A real, finite number (a bool is not one here)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        return False
+    return math.isfinite(value)
 
 
 @dataclass(frozen=True)
@@ -45,12 +50,21 @@ class FeederConfig:
     jitter_yaw: float = math.radians(15.0)
 
     def __post_init__(self) -> None:
-        if not (math.isfinite(self.jitter_xy) and 0.0 <= self.jitter_xy <= 0.03):
+        if not (_is_finite(self.jitter_xy) and 0.0 <= self.jitter_xy <= 0.03):
             raise ValueError(f"feeder jitter_xy must be in [0, 0.03] m, got {self.jitter_xy!r}")
-        if not (math.isfinite(self.jitter_yaw) and 0.0 <= self.jitter_yaw <= math.radians(45)):
-            raise ValueError(f"feeder jitter_yaw must be in [0, 45] deg, got {math.degrees(self.jitter_yaw)!r} deg")
-        if len(self.position) != 2 or not all(math.isfinite(v) for v in self.position):
+        if not (_is_finite(self.jitter_yaw) and 0.0 <= self.jitter_yaw <= math.radians(45)):
+            shown = f"{math.degrees(self.jitter_yaw)!r} deg" if _is_finite(self.jitter_yaw) else repr(self.jitter_yaw)
+            raise ValueError(f"feeder jitter_yaw must be in [0, 45] deg, got {shown}")
+        try:
+            position = tuple(float(v) for v in self.position)
+        except (TypeError, ValueError):
+            position = ()
+        if len(position) != 2 or not all(math.isfinite(v) for v in position):
             raise ValueError(f"feeder position must be two finite numbers (m), got {self.position!r}")
+        # A list (as JSON gives) becomes a tuple: the config stays immutable and hashable.
+        object.__setattr__(self, "position", position)
+        if not _is_finite(self.yaw):
+            raise ValueError(f"feeder yaw must be a finite angle (rad), got {self.yaw!r}")
 
 
 class JengaScene:
@@ -66,14 +80,21 @@ class JengaScene:
     :param physics: physics settings
     :param feeder: the pick station
     :param gui: open PyBullet's GUI
+    :param rest_speed: a block slower than this (m/s), and turning slower than 0.1 rad/s, rests;
+        the tower is frozen again once every block rests. The environment passes its success
+        definition's rest speed, so the freezing and the judging of a placement agree.
     """
 
     def __init__(self, spec: ArmSpec | None = None, layout: TowerLayout | None = None,
-                 physics: PhysicsConfig | None = None, feeder: FeederConfig | None = None, gui: bool = False):
+                 physics: PhysicsConfig | None = None, feeder: FeederConfig | None = None, gui: bool = False,
+                 rest_speed: float = 0.005):
+        if not (_is_finite(rest_speed) and 0.0 < rest_speed <= 0.1):
+            raise ValueError(f"rest_speed must be in (0, 0.1] m/s, got {rest_speed!r}")
         self.spec = spec or ArmSpec()
         self.layout = layout or TowerLayout()
         self.physics = physics or PhysicsConfig()
         self.feeder = feeder or FeederConfig()
+        self.rest_speed = float(rest_speed)
         self.world = World(self.physics, gui=gui)
         self.arm = Arm(self.world, self.spec)
         self.blocks = Blocks(self.world, self.layout.block)
@@ -171,11 +192,12 @@ class JengaScene:
             self.world.step()
 
     def all_at_rest(self) -> bool:
-        """Every block slower than the rest speed."""
+        """Every block slower than ``rest_speed`` and turning slower than 0.1 rad/s."""
         if not self.blocks.bodies:
             return True
         v, w = self.blocks.velocities()
-        return bool(np.all(np.linalg.norm(v, axis=1) < REST_SPEED) and np.all(np.linalg.norm(w, axis=1) < _REST_ANGULAR_SPEED))
+        return bool(np.all(np.linalg.norm(v, axis=1) < self.rest_speed)
+                    and np.all(np.linalg.norm(w, axis=1) < _REST_ANGULAR_SPEED))
 
     def add_to_tower(self, index: int) -> None:
         """Count a placed block as part of the tower (which may then be frozen when settled)."""

@@ -82,10 +82,6 @@ class Suction:
         p.changeConstraint(self._constraint, maxForce=self.max_force, erp=SUCTION_ERP, physicsClientId=c)
         self.held = index
 
-    @property
-    def holding(self) -> bool:
-        return self.held is not None
-
     def state(self) -> np.ndarray:
         """(vacuum on, block held) as floats."""
         return np.array([float(self.on), float(self.held is not None)])

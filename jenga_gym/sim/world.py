@@ -15,14 +15,15 @@ TABLE_HALF_EXTENTS = (0.6, 0.6, 0.02)  # m: the table top is z = 0
 
 
 class Camera:
-    """A fixed camera looking at the arm, the feeder and the tower.
+    """A fixed camera looking at the arm, the feeder and the tower, framed so that the tower fills
+    about a third of the height and its 18 layers can be told apart at 320 px.
 
     :param eye: camera position (m)
     :param target: point looked at (m)
     :param fov: vertical field of view (deg)
     """
 
-    def __init__(self, eye=(0.42, 0.98, 0.58), target=(-0.08, 0.17, 0.17), fov: float = 50.0):
+    def __init__(self, eye=(0.42, 0.72, 0.42), target=(-0.07, 0.20, 0.20), fov: float = 46.0):
         self.view = p.computeViewMatrix(eye, target, (0, 0, 1))
         self.fov = fov
 

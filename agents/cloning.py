@@ -1,0 +1,214 @@
+"""Starting an off-policy SB3 agent from demonstrations: replay-buffer seeding and behaviour cloning.
+
+:func:`fill_replay_buffer` adds the demonstrations (:mod:`agents.dataset`) to an SB3 off-policy
+model's ``DictReplayBuffer`` or ``HerReplayBuffer`` episode by episode, and :func:`pretrain_policy`
+behaviour-clones the actor (SAC, TD3, DDPG, TQC) on the expert's actions (:func:`demo_labels`);
+:class:`BehaviourCloning` is the loss, which :class:`agents.finetune.DemoAnchor` also steps during
+online RL::
+
+    model = SAC("MultiInputPolicy", env, replay_buffer_class=HerReplayBuffer)
+    demos = load_demos("out/demos")
+    fill_replay_buffer(model, demos)
+    pretrain_policy(model, demos, epochs=20)
+    model.learn(100_000)
+"""
+
+from __future__ import annotations
+
+import inspect
+import math
+import os
+import warnings
+from typing import Any
+
+import numpy as np
+
+from agents.dataset import as_episodes, to_transitions
+
+__all__ = ["fill_replay_buffer", "demo_labels", "pretrain_policy", "BehaviourCloning", "clone_actions"]
+
+
+# -- replay buffer -------------------------------------------------------------------------------
+def fill_replay_buffer(model, demos, root: str | os.PathLike | None = None) -> int:
+    """Add every transition of the demonstrations to an SB3 off-policy model's replay buffer.
+
+    Works for ``DictReplayBuffer`` and ``HerReplayBuffer`` with one environment (``n_envs=1``).
+    Episodes go in one after another, each ending with ``done=True``, and with
+    ``"TimeLimit.truncated"`` in the info when it was truncated (not terminated), as SB3 stores
+    them; each transition's info holds the :data:`agents.dataset.INFO_KEYS` of its next observation.
+
+    :param demos: episodes from :func:`agents.dataset.load_demos`, or a dataset's path or id
+    :return: transitions added
+    """
+    from stable_baselines3.common.buffers import DictReplayBuffer
+    from stable_baselines3.her.her_replay_buffer import HerReplayBuffer
+
+    buffer = getattr(model, "replay_buffer", None)
+    if not isinstance(buffer, DictReplayBuffer):
+        raise TypeError(f"the model needs a DictReplayBuffer or HerReplayBuffer, it has {type(buffer).__name__}")
+    if buffer.n_envs != 1:
+        raise ValueError(f"fill_replay_buffer needs a replay buffer of one environment, this one has {buffer.n_envs}")
+    episodes = as_episodes(demos, root)
+    for ep in episodes:
+        _check_shapes(ep.observations, ep.actions, {k: tuple(s) for k, s in buffer.obs_shape.items()},
+                      buffer.action_dim)
+    her = isinstance(buffer, HerReplayBuffer)
+    if her:
+        if (buffer._current_ep_start != buffer.pos).any():
+            buffer.truncate_last_trajectory()  # close the model's own unfinished episode first
+    total = sum(len(ep) for ep in episodes)
+    if total > buffer.buffer_size:
+        warnings.warn(f"{total} demonstration transitions overflow the replay buffer ({buffer.buffer_size}); "
+                      f"the first ones are overwritten", RuntimeWarning, stacklevel=2)
+    for ep in episodes:
+        steps = len(ep)
+        infos = {k: np.asarray(v) for k, v in ep.infos.items() if np.ndim(v) == 1}  # scalars per step, not labels
+        for t in range(steps):
+            last = t == steps - 1
+            terminated = bool(ep.terminations[t])
+            truncated = bool(ep.truncations[t]) or (last and not terminated)  # an episode always ends
+            info = {k: v[t + 1].item() for k, v in infos.items()}
+            if truncated and not terminated:
+                info["TimeLimit.truncated"] = True
+            buffer.add(
+                {k: v[t][None] for k, v in ep.observations.items()},
+                {k: v[t + 1][None] for k, v in ep.observations.items()},
+                np.asarray(ep.actions[t])[None],
+                np.array([ep.rewards[t]], dtype=np.float32),
+                np.array([terminated or truncated]),
+                [info],
+            )
+    return total
+
+
+def _check_shapes(observations: dict, actions: np.ndarray, obs_shapes: dict[str, tuple], action_dim: int) -> None:
+    """Demonstrations (leading time axis) must fit the model's spaces."""
+    shapes = {k: tuple(v.shape[1:]) for k, v in observations.items()}
+    if shapes != obs_shapes or tuple(actions.shape[1:]) != (action_dim,):
+        raise ValueError(f"demonstrations of observations {shapes} and actions {tuple(actions.shape[1:])} do not fit "
+                         f"the model's {obs_shapes} and ({action_dim},) (another action mode?)")
+
+
+# -- behaviour cloning ---------------------------------------------------------------------------
+def demo_labels(data: dict[str, Any]) -> np.ndarray:
+    """The actions to imitate in :func:`agents.dataset.to_transitions` output: the expert's labels
+    of a noisy (DART) recording, else the executed actions."""
+    labels = data["info"].get("expert_action")
+    return data["action"] if labels is None else np.asarray(labels, dtype=np.float32)
+
+
+def pretrain_policy(model, demos, epochs: int = 10, batch_size: int = 256, learning_rate: float = 1e-3,
+                    normalizer=None, seed: int = 0, root: str | os.PathLike | None = None,
+                    exploration_std: float | None = 0.1) -> list[float]:
+    """Behaviour cloning: fit the actor's deterministic action to the demonstrated ones (MSE),
+    the expert's labels where the recording has them (:func:`demo_labels`).
+
+    For SB3's SAC, TD3, DDPG and sb3-contrib's TQC (``model.policy.actor``), with a fresh Adam
+    optimiser so the model's own optimiser state is untouched; TD3/DDPG's target actor is synced.
+
+    :param demos: episodes from :func:`agents.dataset.load_demos`, or a dataset's path or id
+    :param normalizer: a ``VecNormalize`` whose ``normalize_obs`` to apply, if training uses one
+    :param exploration_std: see :func:`clone_actions`
+    :return: mean loss of each epoch
+    """
+    data = to_transitions(as_episodes(demos, root))
+    obs = data["observation"]
+    if normalizer is not None:
+        obs = normalizer.normalize_obs(obs)
+    return clone_actions(model, obs, demo_labels(data), epochs, batch_size, learning_rate, seed, exploration_std)
+
+
+class BehaviourCloning:
+    """The behaviour-cloning loss of an off-policy SB3 actor on (observation, action) pairs.
+
+    MSE between the actor's deterministic action and the demonstrated one; for SAC and TQC also
+    ``0.1 (log_std - log(exploration_std))^2``, so that the cloned policy explores close to what
+    it learned once RL takes over (an untrained SAC actor's standard deviation is about 1, noise
+    enough to undo every placement).
+
+    :param model: SAC, TD3, DDPG or TQC
+    :param observations: dict of (N, ...) arrays, as the model's observation space
+    :param actions: (N, A) demonstrated actions
+    :param exploration_std: see above; None leaves the standard deviation alone
+    """
+
+    def __init__(self, model, observations: dict[str, np.ndarray], actions: np.ndarray,
+                 exploration_std: float | None = 0.1):
+        policy = model.policy
+        self.actor = getattr(policy, "actor", None)
+        if self.actor is None:
+            raise TypeError("behaviour cloning needs an off-policy actor (SAC, TD3, DDPG, TQC), "
+                            f"not {type(model).__name__}")
+        _check_shapes(observations, actions, {k: tuple(s.shape) for k, s in policy.observation_space.spaces.items()},
+                      int(np.prod(policy.action_space.shape)))
+        self.policy, self.observations = policy, observations
+        target = np.asarray(actions, dtype=np.float32)
+        self.targets = policy.scale_action(target).astype(np.float32) if policy.squash_output else target
+        self.stochastic = hasattr(self.actor, "get_action_dist_params") and exploration_std is not None
+        if self.stochastic and not exploration_std > 0:
+            raise ValueError(f"exploration_std must be > 0 or None, got {exploration_std!r}")
+        self.log_std_target = math.log(exploration_std) if self.stochastic else None
+        self._deterministic = ({"deterministic": True}
+                               if "deterministic" in inspect.signature(self.actor.forward).parameters else {})
+
+    def __len__(self) -> int:
+        return len(self.targets)
+
+    def loss(self, idx: np.ndarray):
+        """(total loss, action MSE) on the pairs ``idx``, as torch scalars with gradients."""
+        import torch as th
+        import torch.nn.functional as F
+
+        obs_t, _ = self.policy.obs_to_tensor({k: v[idx] for k, v in self.observations.items()})
+        target = th.as_tensor(self.targets[idx], device=self.policy.device)
+        if not self.stochastic:
+            action_loss = F.mse_loss(self.actor(obs_t, **self._deterministic), target)
+            return action_loss, action_loss
+        mean, log_std, _ = self.actor.get_action_dist_params(obs_t)
+        action_loss = F.mse_loss(th.tanh(mean), target)
+        return action_loss + 0.1 * F.mse_loss(log_std, th.full_like(log_std, self.log_std_target)), action_loss
+
+    def step(self, optimizer, idx: np.ndarray) -> float:
+        """One gradient step of ``optimizer`` on the pairs ``idx``; :return: their action MSE"""
+        loss, action_loss = self.loss(idx)
+        optimizer.zero_grad()
+        loss.backward()
+        optimizer.step()
+        return float(action_loss.item())
+
+
+def clone_actions(model, observations: dict[str, np.ndarray], actions: np.ndarray, epochs: int = 10,
+                  batch_size: int = 256, learning_rate: float = 1e-3, seed: int = 0,
+                  exploration_std: float | None = 0.1) -> list[float]:
+    """Fit the actor of an off-policy SB3 model to (observation, action) pairs
+    (:class:`BehaviourCloning`), with a fresh Adam optimiser.
+
+    The learning rate steps down to 1/3 after half the epochs and to 1/10 after three quarters:
+    the last millimetres of a placement are small differences of action that a large step keeps
+    jumping over.
+
+    :return: mean action MSE of each epoch
+    """
+    import torch as th
+
+    cloning = BehaviourCloning(model, observations, actions, exploration_std)
+    optimizer = th.optim.Adam(cloning.actor.parameters(), lr=learning_rate)
+    rng = np.random.default_rng(seed)
+    n = len(cloning)
+    losses = []
+    model.policy.set_training_mode(True)
+    try:
+        for epoch in range(epochs):
+            scale = 1.0 if epoch < epochs // 2 else 1 / 3 if epoch < 3 * epochs // 4 else 0.1
+            for group in optimizer.param_groups:
+                group["lr"] = learning_rate * scale
+            order, total = rng.permutation(n), 0.0
+            for start in range(0, n, batch_size):
+                idx = order[start:start + batch_size]
+                total += cloning.step(optimizer, idx) * len(idx)
+            losses.append(total / n)
+    finally:
+        model.policy.set_training_mode(False)
+    if getattr(model, "actor_target", None) is not None:
+        model.actor_target.load_state_dict(cloning.actor.state_dict())
+    return losses

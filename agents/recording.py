@@ -1,0 +1,235 @@
+"""Recording demonstrations of the scripted expert, plain or with DART noise, as a Minari dataset.
+
+:func:`record_demos` runs :class:`agents.scripted.ScriptedExpert` (or any policy with SB3's
+``predict``) and writes what it kept with :func:`agents.dataset.write_dataset` (the format is in
+:mod:`agents.dataset`). Episode attempt ``i`` uses seed ``seed + i`` and the reset options of
+:func:`agents.evaluate.episode_options` (with ``start_layers`` "random", attempt ``i`` starts on
+layer ``i mod (max + 1)``), exactly as the evaluation runs them. A failed attempt is skipped
+(unless ``only_success=False``, ``--all``) and recording goes on with the next seed until N
+episodes are kept, or ``max_attempts`` (default ``max(2 N, N + 20)``) is spent.
+
+**Noise (DART)**: with ``noise=S`` (``--noise S``) the recording injects noise into the executed
+actions, as in DART (Laskey et al., 2017, "DART: Noise Injection for Robust Imitation Learning"):
+each episode draws a noise level uniform in [0, S], every executed motion component gets Gaussian
+noise of that standard deviation (in action units), and the suction command flips with probability
+``suction_flip`` (``--suction-flip``) per step; the expert's own action is stored beside it as the
+label (``infos/expert_action``). The states then cover the expert's recoveries from the small
+errors a cloned policy makes, which plain demonstrations never show: cloning noisy demonstrations
+took the single-block success from 0–40% to over 90% (README, "What mattered"). Keep failed noisy
+episodes too (``only_success=False``, ``--all``): their states are labelled all the same.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import warnings
+from dataclasses import dataclass, field
+
+import gymnasium as gym
+import numpy as np
+
+from agents.dataset import INFO_KEYS, check_destination, write_dataset
+from agents.rollout import episode_options, run_episode
+
+__all__ = ["DEFAULT_OUTPUT", "NoisyPolicy", "Recording", "record_demos"]
+
+DEFAULT_OUTPUT = "out/demos"
+
+
+@dataclass
+class Recording:
+    """What :func:`record_demos` wrote."""
+
+    path: str  # the dataset's folder (holding data/)
+    dataset_id: str  # the id in its metadata
+    episodes: int  # kept
+    transitions: int  # steps of the kept episodes
+    attempts: int  # episodes run
+    successes: int  # of the attempts
+    seeds: list[int] = field(default_factory=list)  # of the kept episodes
+
+    @property
+    def success_rate(self) -> float:
+        """Share of the attempted episodes that succeeded."""
+        return self.successes / self.attempts if self.attempts else 0.0
+
+
+class NoisyPolicy:
+    """A policy whose executed actions are perturbed, keeping its own action as the label (DART).
+
+    :param policy: the labelling policy (SB3's ``predict``), normally the scripted expert
+    :param noise: largest per-episode standard deviation of the Gaussian noise on the motion
+        components (action units, before clipping to [-1, 1])
+    :param suction_flip: probability per step of inverting the suction command (the last component)
+    """
+
+    def __init__(self, policy, noise: float, suction_flip: float = 0.0):
+        if not (np.isfinite(noise) and noise >= 0.0):
+            raise ValueError(f"noise must be a finite number >= 0, got {noise!r}")
+        if not 0.0 <= suction_flip <= 1.0:
+            raise ValueError(f"suction_flip must be a probability in [0, 1], got {suction_flip!r}")
+        self.policy, self.noise, self.suction_flip = policy, float(noise), float(suction_flip)
+        self.label: np.ndarray | None = None
+        self.seed(0)
+
+    def seed(self, seed: int) -> None:
+        """Start an episode: a fresh noise stream and noise level from ``seed``."""
+        self._rng = np.random.default_rng(seed)
+        self.level = self.noise * self._rng.uniform()
+
+    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
+        label, state = self.policy.predict(observation, state, episode_start, deterministic)
+        self.label = np.asarray(label, dtype=np.float32)
+        action = self.label.copy()
+        action[..., :-1] = np.clip(action[..., :-1] + self._rng.normal(0.0, self.level, action[..., :-1].shape), -1, 1)
+        if self._rng.uniform() < self.suction_flip:
+            action[..., -1] = -action[..., -1]
+        return action, state
+
+
+class _Recorder(gym.Wrapper):
+    """Keeps the observations, executed actions, rewards, flags and infos of the current episode,
+    and the labels of a :class:`NoisyPolicy` when given one."""
+
+    def __init__(self, env: gym.Env, labels: NoisyPolicy | None = None):
+        super().__init__(env)
+        self.labels = labels
+
+    def reset(self, **kwargs):
+        obs, info = self.env.reset(**kwargs)
+        self.observations, self.infos = [obs], [info]
+        self.actions, self.rewards, self.terminations, self.truncations = [], [], [], []
+        self.expert_actions = [np.full(self.action_space.shape, np.nan, dtype=np.float32)]
+        return obs, info
+
+    def step(self, action):
+        space = self.action_space
+        executed = np.clip(np.asarray(action, dtype=space.dtype), space.low, space.high)
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        self.observations.append(obs)
+        self.actions.append(executed)
+        if self.labels is not None:
+            self.expert_actions.append(self.labels.label)
+        self.rewards.append(reward)
+        self.terminations.append(terminated)
+        self.truncations.append(truncated)
+        self.infos.append(info)
+        return obs, reward, terminated, truncated, info
+
+    def buffer(self, episode_id: int, seed: int, options: dict | None):
+        """The current episode as a Minari ``EpisodeBuffer`` (the arrays of :mod:`agents.dataset`)."""
+        from minari.data_collector import EpisodeBuffer
+
+        def info_value(info: dict, key: str):
+            value = info[key]
+            if key == "tower_stood":
+                return -1 if value is None else int(bool(value))
+            return value
+
+        keys = self.observations[0].keys()
+        infos = {k: np.asarray([info_value(i, k) for i in self.infos], dtype=dtype) for k, dtype in INFO_KEYS.items()}
+        if self.labels is not None:
+            infos["expert_action"] = np.stack(self.expert_actions)
+        return EpisodeBuffer(
+            id=episode_id, seed=seed, options=options,
+            observations={k: np.stack([o[k] for o in self.observations]) for k in keys},
+            actions=np.stack(self.actions),
+            rewards=np.asarray(self.rewards, dtype=np.float64),
+            terminations=np.asarray(self.terminations, dtype=bool),
+            truncations=np.asarray(self.truncations, dtype=bool),
+            infos=infos,
+        )
+
+
+def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0, action_mode: str | None = None,
+                 only_success: bool = True, path_or_id: str | os.PathLike = DEFAULT_OUTPUT, progress: bool = True, *,
+                 root: str | os.PathLike | None = None, max_attempts: int | None = None, overwrite: bool = False,
+                 policy=None, env_id: str = "JengaTower-v0", noise: float = 0.0,
+                 suction_flip: float = 0.0) -> Recording:
+    """Record ``n_episodes`` episodes of the scripted expert (or ``policy``) as a Minari dataset.
+
+    :param env_kwargs: keyword arguments of the environment (as ``--env-kwargs``)
+    :param seed: seed of the first attempt; attempt ``i`` uses ``seed + i`` and the evaluation's
+        reset options (:func:`agents.evaluate.episode_options`)
+    :param action_mode: ``"cartesian"`` or ``"joint"``; default ``env_kwargs["action_mode"]``, else
+        cartesian (giving both, different, is an error)
+    :param only_success: keep only successful episodes, trying further seeds until ``n_episodes``
+        are kept; False keeps the first ``n_episodes`` whatever they achieved
+    :param path_or_id: a folder path, or a Minari dataset id ``(namespace/)name-vN``
+        (:mod:`agents.dataset`)
+    :param progress: show a progress bar on stderr
+    :param root: Minari's local store for a dataset id (default ``$MINARI_DATASETS_PATH`` or
+        ``~/.minari/datasets``); unused for a folder path
+    :param max_attempts: episodes to try at most (default ``max(2 n, n + 20)``); fewer than
+        ``n_episodes`` kept by then gives a warning and writes what was kept
+    :param overwrite: replace an existing dataset at the destination
+    :param policy: an object with SB3's ``predict(obs, deterministic=True)``; default the expert
+    :param noise: DART noise (module docstring): the largest per-episode standard deviation of the
+        Gaussian noise added to the executed motion components; 0 records the policy as it acts
+    :param suction_flip: with ``noise``, the probability per step of inverting the suction command
+    :return: what was written
+    """
+    from tqdm import tqdm
+
+    import jenga_gym  # noqa: F401  (registers the environment)
+    from agents.scripted import ScriptedExpert
+
+    if isinstance(n_episodes, bool) or not isinstance(n_episodes, (int, np.integer)) or n_episodes < 1:
+        raise ValueError(f"n_episodes must be an int >= 1, got {n_episodes!r}")
+    env_kwargs = dict(env_kwargs or {})
+    if action_mode is not None:
+        if env_kwargs.get("action_mode", action_mode) != action_mode:
+            raise ValueError(f"action_mode {action_mode!r} contradicts env_kwargs action_mode "
+                             f"{env_kwargs['action_mode']!r}")
+        env_kwargs["action_mode"] = action_mode
+    attempts_cap = n_episodes if not only_success else (max_attempts or max(2 * n_episodes, n_episodes + 20))
+    if attempts_cap < n_episodes:
+        raise ValueError(f"max_attempts ({max_attempts}) must be >= n_episodes ({n_episodes})")
+    check_destination(path_or_id, root, overwrite)
+
+    base = gym.make(env_id, **env_kwargs)
+    policy = policy if policy is not None else ScriptedExpert.for_env(base)
+    try:
+        noisy = NoisyPolicy(policy, noise, suction_flip) if noise or suction_flip else None  # validates both
+    except ValueError:
+        base.close()
+        raise
+    env = _Recorder(base, noisy)
+    acting = noisy or policy
+    buffers, seeds, attempts, successes = [], [], 0, 0
+    bar = tqdm(total=n_episodes, desc="demos", unit="ep", disable=not progress, file=sys.stderr)
+    try:
+        while len(buffers) < n_episodes and attempts < attempts_cap:
+            options = episode_options(env, env_kwargs, attempts)
+            if noisy is not None:
+                noisy.seed(seed + attempts)
+            result = run_episode(acting, env, seed + attempts, options)
+            attempts += 1
+            successes += result.success
+            if result.success or not only_success:
+                buffers.append(env.buffer(len(buffers), result.seed, options))
+                seeds.append(result.seed)
+            bar.set_postfix(attempts=attempts, success=f"{successes / attempts:.0%}", refresh=False)
+            bar.update(len(buffers) - bar.n)
+    finally:
+        bar.close()
+    try:
+        if not buffers:
+            raise RuntimeError(f"no successful episode in {attempts} attempts: nothing written")
+        if len(buffers) < n_episodes:
+            warnings.warn(f"only {len(buffers)} of {n_episodes} episodes succeeded in {attempts} attempts; "
+                          f"writing those", RuntimeWarning, stacklevel=2)
+        name = type(policy).__name__
+        if noisy is not None:
+            name += f" with DART noise {noise} (suction flip {suction_flip})"
+        description = (f"{env_id} demonstrations by {name}: {len(buffers)} "
+                       f"{'successful ' if only_success else ''}episodes of {attempts} attempted "
+                       f"(seeds {seed}..{seed + attempts - 1}, {successes} successful); env kwargs {env_kwargs}")
+        path, dataset_id = write_dataset(path_or_id, root, overwrite, buffers, env.env,  # gym.make's spec
+                                         algorithm_name=name, description=description)
+    finally:
+        env.close()
+    return Recording(path=path, dataset_id=dataset_id, episodes=len(buffers),
+                     transitions=int(sum(len(b) for b in buffers)), attempts=attempts, successes=successes,
+                     seeds=seeds)

@@ -1,0 +1,93 @@
+"""The folder of a training run: its name, its files, and how each is written (atomically).
+
+``<log_folder>/<algo>/<env>_<n>/`` (rl-baselines3-zoo's layout) holds
+
+======================================  =========================================================
+``config.yml``                          what the run is (written once; ``--resume`` reads it)
+``<env>.zip``                           the model, saved at the end and at every checkpoint
+``<env>_replay_buffer.pkl``             its replay buffer (off-policy algorithms)
+``best_model.zip``                      the best model of the periodic evaluation (ties: the later)
+``evaluations.npz``                     ``timesteps`` (n,) and ``successes`` (n, episodes) of it
+``progress.yml``                        ``num_timesteps`` of the last save
+``timing.yml``                          wall time and rate of the last session
+``demos_timing.yml``                    wall time of recording, replay-buffer seeding and cloning
+``learning_curve.png``                  the periodic evaluation as a curve
+``comparison/``                         the closing comparison with the scripted expert
+``tb/``                                 TensorBoard logs
+======================================  =========================================================
+
+A reader never sees a half-written file (:func:`agents.cli.atomic_write`).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from agents.cli import atomic_write
+
+__all__ = ["CONFIG", "EVALUATIONS", "next_run_folder", "model_file", "save_model", "write_yaml", "write_progress",
+           "read_evaluations", "write_evaluations"]
+
+CONFIG = "config.yml"
+EVALUATIONS = "evaluations.npz"
+PROGRESS = "progress.yml"
+
+
+def next_run_folder(log_folder: str | Path, algo: str, env_id: str) -> Path:
+    """``<log_folder>/<algo>/<env_id>_<n>``, made, with n one more than the last run's."""
+    base = Path(log_folder) / algo
+    base.mkdir(parents=True, exist_ok=True)
+    taken = [int(p.name.rsplit("_", 1)[1]) for p in base.glob(f"{env_id}_*") if p.name.rsplit("_", 1)[1].isdigit()]
+    folder = base / f"{env_id}_{max(taken, default=0) + 1}"
+    folder.mkdir()
+    return folder
+
+
+def model_file(run: Path, env_id: str) -> Path:
+    """The run's model, ``<env_id>.zip``."""
+    return run / f"{env_id}.zip"
+
+
+def replay_buffer_file(model_path: Path) -> Path:
+    """The replay buffer saved beside ``model_path``."""
+    return model_path.with_name(model_path.stem + "_replay_buffer.pkl")
+
+
+def save_model(model, path: Path, with_buffer: bool = True) -> None:
+    """The model (``path``, a .zip) and, for off-policy algorithms, its replay buffer beside it."""
+    atomic_write(path, lambda tmp: model.save(tmp))
+    if with_buffer and getattr(model, "replay_buffer", None) is not None:
+        atomic_write(replay_buffer_file(path), lambda tmp: model.save_replay_buffer(tmp))
+
+
+def write_yaml(path: Path, data: dict[str, Any], sort_keys: bool = True) -> None:
+    """``data`` as a YAML file."""
+    atomic_write(path, lambda tmp: tmp.write_text(yaml.safe_dump(data, sort_keys=sort_keys)))
+
+
+def write_progress(run: Path, timesteps: int) -> None:
+    """``progress.yml``: the step count the saved model has reached."""
+    write_yaml(run / PROGRESS, {"num_timesteps": int(timesteps)})
+
+
+def read_evaluations(run: Path) -> tuple[list[int], list[list[float]]]:
+    """(timesteps, success of each episode) of the periodic evaluation so far; empty without ``evaluations.npz``."""
+    path = run / EVALUATIONS
+    if not path.exists():
+        return [], []
+    with np.load(path) as data:
+        return data["timesteps"].tolist(), data["successes"].tolist()
+
+
+def write_evaluations(run: Path, timesteps: list[int], successes: list[list[float]]) -> None:
+    """``evaluations.npz``: ``timesteps`` (n,) and ``successes`` (n, episodes)."""
+
+    def write(tmp: Path) -> None:
+        with open(tmp, "wb") as f:  # closed before the rename
+            np.savez(f, timesteps=np.array(timesteps), successes=np.array(successes))
+
+    atomic_write(run / EVALUATIONS, write)
