@@ -37,10 +37,19 @@ EVALUATIONS = "evaluations.npz"
 PROGRESS = "progress.yml"
 
 
-def next_run_folder(log_folder: str | Path, algo: str, env_id: str) -> Path:
-    """``<log_folder>/<algo>/<env_id>_<n>``, made, with n one more than the last run's."""
+def next_run_folder(log_folder: str | Path, algo: str, env_id: str, run_id: int | None = None) -> Path:
+    """``<log_folder>/<algo>/<env_id>_<n>``, made, with n one more than the last run's, or ``run_id``
+    (as rl-zoo's experiment id; a sweep gives each seed its own). A folder of that id that already
+    holds a run's ``config.yml`` is refused: continue it with ``--resume`` instead.
+    """
     base = Path(log_folder) / algo
     base.mkdir(parents=True, exist_ok=True)
+    if run_id is not None:
+        folder = base / f"{env_id}_{run_id}"
+        if (folder / CONFIG).exists():
+            raise FileExistsError(f"run {str(folder)!r} exists already: continue it with --resume {folder}")
+        folder.mkdir(exist_ok=True)
+        return folder
     taken = [int(p.name.rsplit("_", 1)[1]) for p in base.glob(f"{env_id}_*") if p.name.rsplit("_", 1)[1].isdigit()]
     folder = base / f"{env_id}_{max(taken, default=0) + 1}"
     folder.mkdir()

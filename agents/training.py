@@ -127,6 +127,7 @@ class TrainConfig:
     :param eval_seed: first seed of the closing comparison
     :param progress: show progress bars
     :param resume: the run folder this session continues (None: a new run)
+    :param run_id: a new run's number N in ``<log_folder>/<algo>/<env>_N`` (None: the next free one)
     """
 
     algo: str
@@ -147,6 +148,7 @@ class TrainConfig:
     eval_seed: int = 0
     progress: bool = True
     resume: Path | None = None
+    run_id: int | None = None
 
     def __post_init__(self) -> None:
         if self.algo not in ALGOS:
@@ -156,6 +158,9 @@ class TrainConfig:
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int) or value < least:
                 raise ValueError(f"{name} must be an int >= {least}, got {value!r}")
+        if self.run_id is not None and (isinstance(self.run_id, bool) or not isinstance(self.run_id, int)
+                                        or self.run_id < 1):
+            raise ValueError(f"run_id must be an int >= 1, got {self.run_id!r}")
         if self.anchored and not self.demos:
             raise ValueError("hold_actor_steps and bc_steps need demonstrations: give --demos or a demos entry in "
                              "the YAML")
@@ -177,6 +182,8 @@ class TrainConfig:
                    "final_eval_episodes": args.final_eval_episodes, "eval_seed": args.eval_seed,
                    "progress": not args.no_progress}
         if args.resume:
+            if args.run_id is not None:
+                raise ValueError("--run-id names a new run; --resume continues an existing one: give one of them")
             return cls.from_run(args.resume, args.n_timesteps, **session)
         hp = load_hyperparams(args.algo, args.env, args.hyperparams)
 
@@ -187,7 +194,8 @@ class TrainConfig:
                    hyperparams=hp, n_timesteps=setting("n_timesteps", args.n_timesteps),
                    n_envs=setting("n_envs", args.n_envs), seed=args.seed, demos=args.demos or hp.get("demos"),
                    pretrain_epochs=setting("pretrain_epochs", args.pretrain_epochs),
-                   eval_episodes=setting("eval_episodes", args.eval_episodes), command=" ".join(sys.argv), **session)
+                   eval_episodes=setting("eval_episodes", args.eval_episodes), command=" ".join(sys.argv),
+                   run_id=args.run_id, **session)
 
     @classmethod
     def from_run(cls, run: str | Path, n_timesteps: int | None = None, **session) -> TrainConfig:
@@ -313,7 +321,7 @@ def start_run(config: TrainConfig) -> Path:
     """The run folder of the session: the one resumed, else a new one holding ``config.yml``."""
     if config.resume is not None:
         return config.resume
-    run = next_run_folder(config.log_folder, config.algo, config.env_id)
+    run = next_run_folder(config.log_folder, config.algo, config.env_id, config.run_id)
     write_yaml(run / CONFIG, config.run_settings(), sort_keys=False)
     return run
 
@@ -536,6 +544,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--save-freq", type=int, default=10_000, help="checkpoint every N steps (0: never)")
     parser.add_argument("-f", "--log-folder", default="logs", help="runs go to <folder>/<algo>/<env>_<n>/")
     parser.add_argument("--resume", help="a run folder (or its model .zip) to continue")
+    parser.add_argument("--run-id", type=int, metavar="N",
+                        help="write the run to <folder>/<algo>/<env>_N (default: the next free N)")
     parser.add_argument("--final-eval-episodes", type=int, default=100,
                         help="episodes of the closing comparison with the scripted expert (0: skip)")
     parser.add_argument("--eval-seed", type=int, default=0, help="first seed of the closing comparison")
@@ -558,7 +568,7 @@ def train_from_argv(argv: list[str] | None = None) -> Path:
         parser.error(f"--demos {args.demos!r} does not exist")
     try:
         return train(TrainConfig.from_args(args))
-    except (ValueError, FileNotFoundError) as exc:
+    except (ValueError, FileNotFoundError, FileExistsError) as exc:
         parser.exit(2, f"error: {exc}\n")
 
 

@@ -242,6 +242,20 @@ def test_next_run_folder(tmp_path):
     assert all(p.is_dir() for p in (tmp_path / "td3").iterdir())
 
 
+def test_run_id_chooses_the_folder_and_refuses_an_existing_run(tmp_path, yamls, capsys):
+    assert next_run_folder(tmp_path, "td3", ENV, run_id=5) == tmp_path / "td3" / f"{ENV}_5"
+    assert next_run_folder(tmp_path, "td3", ENV, run_id=5) == tmp_path / "td3" / f"{ENV}_5"  # no run in it yet
+    run = train_from_argv(_args("sac", tmp_path, yamls["sac"], 60, "--run-id", "3"))
+    assert run == tmp_path / "sac" / f"{ENV}_3" and _progress(run) == 60
+    with pytest.raises(SystemExit) as again:
+        train_from_argv(_args("sac", tmp_path, yamls["sac"], 60, "--run-id", "3"))
+    assert again.value.code == 2 and "continue it with --resume" in capsys.readouterr().err
+    for bad in (["--run-id", "0"], ["--run-id", "2", "--resume", str(run)]):
+        with pytest.raises(SystemExit) as refused:
+            train_from_argv(_args("sac", tmp_path, yamls["sac"], 60, *bad))
+        assert refused.value.code == 2 and "run" in capsys.readouterr().err
+
+
 # -- resume ----------------------------------------------------------------------------------------
 def test_resume_continues_steps_and_buffer(tmp_path, yamls, capsys):
     run = train_from_argv(_args("sac", tmp_path, yamls["sac"], 200))

@@ -1,0 +1,844 @@
+"""Training runs over seeds (and algorithms), fanned out as Ray tasks, and their summary across seeds.
+
+``python -m agents.sweep --algo sac --algo td3 --seeds 0 1 2 -f logs/sweep [train.py flags] [--ray-address local]``
+runs ``train.py`` once per (algorithm, seed), each in its own subprocess, as a Ray task
+(:func:`agents.distributed.ray_map`) holding as many CPUs as the run has environments; without
+``--ray-address`` the runs go one after another on this machine. Any other flag is ``train.py``'s and is
+passed to every run (``-conf``, ``-n``, ``--env-kwargs``, ``--eval-freq``, ``--final-eval-episodes``, ...);
+the sweep sets ``--algo``, ``--env``, ``--seed``, ``-f`` and the run folder itself.
+
+**Layout** (rl-baselines3-zoo's, as ``train.py``): seed S of algorithm A is the run
+``DIR/A/<env>_<S+1>/`` (run ids start at 1, as the zoo's), chosen with ``train.py --run-id``; its
+``train.py`` output goes to ``DIR/sweep_logs/A_<env>_<S+1>.log`` and the wall time of every session the
+sweep ran to ``sweep_timing.yml`` in the run folder.
+
+**Rerunning** the same command continues the sweep: a finished run (its model saved at the target step
+count, and the closing comparison written unless ``--final-eval-episodes 0``) is skipped, an interrupted
+one is continued with ``train.py --resume``, and one that stopped before its first checkpoint (no model
+to continue) is moved aside to ``<run>.abandoned-<n>`` and started again. A run folder made with other
+settings (hyperparameters, environment arguments, demonstrations) is an error before anything starts:
+give another ``-f``. Ctrl-C stops every run cleanly (``train.py`` saves on SIGTERM).
+
+**Demonstrations** a configuration records on first use (the YAML's ``demos:`` entry) are recorded once,
+before the runs start, with the same settings ``train.py`` would use (``python -m agents.demos``), and shared
+by every seed and algorithm that names the same dataset.
+
+**Summary** (:func:`summarize_sweep`, also alone: ``python -m agents.sweep --summarize-only -f DIR``):
+``DIR/sweep_summary.{json,md,png}``. Per seed: the closing comparison's per-block success (and the whole
+tower's, where the comparison built towers), the last periodic evaluation, and the wall time. Across the
+seeds of each algorithm: the interquartile mean and the mean, each with a 95% stratified-bootstrap
+confidence interval (``rliable``; with one task, a bootstrap over seeds); with fewer than four seeds the
+IQM trims nothing and equals the mean. The figure: the periodic evaluation of every seed, their mean and
+a 95% bootstrap interval of that mean over seeds at each evaluation step, beside each seed's closing
+success with both aggregates.
+
+A cluster (:mod:`agents.distributed`) must see ``DIR``, the demonstrations and the working directory at
+the same paths on every machine (a shared filesystem).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from dataclasses import asdict, dataclass, replace
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from agents.cli import atomic_write
+from agents.distributed import TaskError, add_ray_argument, ray_map
+
+__all__ = ["RunSpec", "DemoJob", "run_id", "run_folder", "run_state", "plan_sweep", "train_one", "record_demos_job",
+           "collect_runs", "curve_band", "summarize_sweep", "build_parser", "main"]
+
+REPO = Path(__file__).resolve().parent.parent
+SUMMARY = "sweep_summary"
+SWEEP_TIMING = "sweep_timing.yml"
+LOGS = "sweep_logs"
+RUN_ID_FLAG = "--run-id"
+DEFAULT_REPS = 2000
+# train.py flags the sweep sets for every run; given among the pass-through flags they would contradict it.
+_OWN_TRAIN_FLAGS = ("--seed", "--algo", "--env", "-f", "--log-folder", "--resume", RUN_ID_FLAG, "--no-progress")
+# What makes two runs the same experiment; the step target may grow (a rerun with a larger -n continues).
+_IDENTITY_KEYS = ("algo", "env", "seed", "env_kwargs", "hyperparams", "demos")
+
+
+class SweepError(ValueError):
+    """The sweep cannot start as asked (the message says why)."""
+
+
+# -- runs and their state --------------------------------------------------------------------------
+def run_id(seed: int) -> int:
+    """The run id (``<env>_<id>``) of a seed: seed + 1, run ids starting at 1 as rl-baselines3-zoo's."""
+    return int(seed) + 1
+
+
+def run_folder(log_folder: str | Path, algo: str, env_id: str, seed: int) -> Path:
+    """``<log_folder>/<algo>/<env_id>_<seed + 1>``."""
+    return Path(log_folder) / algo / f"{env_id}_{run_id(seed)}"
+
+
+def _read_yaml(path: Path) -> dict:
+    try:
+        return yaml.safe_load(path.read_text()) or {}
+    except (OSError, yaml.YAMLError):
+        return {}
+
+
+def _steps_done(folder: Path) -> int:
+    """Steps of the last saved model (``progress.yml``, else ``timing.yml``), 0 if none."""
+    for name in ("progress.yml", "timing.yml"):
+        steps = _read_yaml(folder / name).get("num_timesteps")
+        if steps is not None:
+            return int(steps)
+    return 0
+
+
+def run_state(folder: Path, env_id: str, target_steps: int | None = None, final_eval_episodes: int = 100) -> str:
+    """Where a run folder stands.
+
+    :param target_steps: the steps the run should reach (None: its ``config.yml``'s ``n_timesteps``)
+    :param final_eval_episodes: the closing comparison's episodes (0: none is expected)
+    :return: ``"missing"`` (no ``config.yml``), ``"unstarted"`` (a config but no model to continue),
+        ``"partial"`` (a model short of the target, or no closing comparison yet) or ``"finished"``
+    """
+    config = _read_yaml(folder / "config.yml")
+    if not config:
+        return "missing"
+    if not (folder / f"{env_id}.zip").is_file():
+        return "unstarted"
+    target = int(target_steps if target_steps is not None else config.get("n_timesteps", 0))
+    if _steps_done(folder) < target:
+        return "partial"
+    if final_eval_episodes > 0 and not (folder / "comparison" / "results.json").is_file():
+        return "partial"
+    return "finished"
+
+
+def default_train_command() -> list[str]:
+    """``train.py`` of this checkout, else ``agents.training.main`` of the installed package."""
+    script = REPO / "train.py"
+    if script.is_file():
+        return [sys.executable, str(script)]
+    return [sys.executable, "-c", "import sys; from agents.training import main; sys.argv[0] = 'train.py'; main()"]
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One training run of the sweep, everything its Ray task needs.
+
+    :param algo: the algorithm
+    :param env_id: the Gymnasium id
+    :param seed: the training seed
+    :param log_folder: the sweep's ``-f``, absolute
+    :param train_args: the pass-through ``train.py`` flags
+    :param target_steps: ``-n`` if given (None: the run's own ``n_timesteps``)
+    :param final_eval_episodes: ``--final-eval-episodes`` (the closing comparison expected)
+    :param num_cpus: CPUs the run holds (its ``n_envs``)
+    :param command: how to start ``train.py``
+    :param cwd: working directory of ``train.py`` (relative paths in the flags and the YAML are from there)
+    """
+
+    algo: str
+    env_id: str
+    seed: int
+    log_folder: str
+    train_args: tuple[str, ...]
+    target_steps: int | None
+    final_eval_episodes: int
+    num_cpus: int
+    command: tuple[str, ...]
+    cwd: str
+
+    @property
+    def folder(self) -> Path:
+        return run_folder(self.log_folder, self.algo, self.env_id, self.seed)
+
+    @property
+    def log(self) -> Path:
+        return Path(self.log_folder) / LOGS / f"{self.algo}_{self.folder.name}.log"
+
+    def state(self) -> str:
+        return run_state(self.folder, self.env_id, self.target_steps, self.final_eval_episodes)
+
+    def new_run_command(self) -> list[str]:
+        return [*self.command, "--algo", self.algo, "--env", self.env_id, "--seed", str(self.seed),
+                "-f", self.log_folder, RUN_ID_FLAG, str(run_id(self.seed)), "--no-progress", *self.train_args]
+
+    def resume_command(self) -> list[str]:
+        # train.py takes what the run is from its config.yml; the session flags (-n, --eval-freq, ...) still apply.
+        return [*self.command, "--resume", str(self.folder), "--no-progress", *self.train_args]
+
+
+def _move_aside(folder: Path) -> Path:
+    """Rename a run folder that cannot be continued to ``<name>.abandoned-<n>`` (kept for its logs)."""
+    n = 1
+    while folder.with_name(f"{folder.name}.abandoned-{n}").exists():
+        n += 1
+    target = folder.with_name(f"{folder.name}.abandoned-{n}")
+    folder.rename(target)
+    return target
+
+
+def _launcher() -> list[str]:
+    """A prefix that makes ``train.py`` receive SIGTERM (and save) if the Ray worker running it dies."""
+    setpriv = shutil.which("setpriv") if sys.platform.startswith("linux") else None
+    return [setpriv, "--pdeathsig", "TERM", "--"] if setpriv else []
+
+
+def _lock(spec: RunSpec):
+    """An exclusive lock on the run, held by the returned file (and by ``train.py``, which inherits it: a
+    retry of this task after its worker died waits until an orphaned ``train.py`` has finished)."""
+    path = spec.folder.with_name(f".{spec.folder.name}.lock")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    handle = open(path, "a")
+    try:
+        import fcntl
+
+        fcntl.flock(handle.fileno(), fcntl.LOCK_EX)
+    except ImportError:  # no fcntl (Windows): one sweep per folder at a time is then up to the user
+        pass
+    return handle
+
+
+def _wait(child: subprocess.Popen) -> int:
+    """``child.wait()`` in short slices: Ray cancels a task by raising KeyboardInterrupt in its thread, which
+    happens only while Python code runs, never during one long blocking wait."""
+    while True:
+        try:
+            return child.wait(timeout=0.5)
+        except subprocess.TimeoutExpired:
+            continue
+
+
+def _record_session(folder: Path, session: dict) -> float:
+    """Append a session to the run's ``sweep_timing.yml``. :return: the total wall seconds so far"""
+    path = folder / SWEEP_TIMING
+    data = _read_yaml(path) if path.exists() else {}
+    sessions = [*data.get("sessions", []), session]
+    total = round(sum(float(s["wall_seconds"]) for s in sessions), 1)
+    atomic_write(path, lambda tmp: tmp.write_text(yaml.safe_dump({"wall_seconds": total, "sessions": sessions},
+                                                                 sort_keys=False)))
+    return total
+
+
+def train_one(spec: RunSpec) -> dict[str, Any]:
+    """Bring one run to its target: skip it if finished, resume it if interrupted, else start it (the Ray task
+    of a sweep; a retry after a worker died lands here again and resumes).
+
+    :return: ``algo``, ``seed``, ``run``, ``action`` (``skipped``, ``resumed``, ``started``, ``restarted``),
+        ``returncode``, ``state`` after the session, ``wall_seconds`` of it and ``log``
+    """
+    with _lock(spec) as lock:
+        state = spec.state()
+        result = {"algo": spec.algo, "seed": spec.seed, "run": str(spec.folder), "log": str(spec.log),
+                  "returncode": 0, "wall_seconds": 0.0}
+        if state == "finished":
+            return {**result, "action": "skipped", "state": state}
+        if state == "partial":
+            action, command = "resumed", spec.resume_command()
+        else:
+            action = "started"
+            if spec.folder.exists() and any(spec.folder.iterdir()):
+                _move_aside(spec.folder)
+                action = "restarted"
+            command = spec.new_run_command()
+        spec.log.parent.mkdir(parents=True, exist_ok=True)
+        started = datetime.now(timezone.utc)
+        start = time.perf_counter()
+        returncode: int | None = None
+        try:
+            with open(spec.log, "a") as log:
+                log.write(f"\n=== {started.isoformat(timespec='seconds')} {action}: {' '.join(command)}\n")
+                log.flush()
+                # Its own session: a Ctrl-C at the terminal reaches train.py only as the one SIGTERM sent below.
+                child = subprocess.Popen([*_launcher(), *command], cwd=spec.cwd, stdout=log, stderr=subprocess.STDOUT,
+                                         stdin=subprocess.DEVNULL, pass_fds=(lock.fileno(),), start_new_session=True)
+                try:
+                    returncode = _wait(child)
+                except BaseException:  # the sweep was cancelled (Ctrl-C): let train.py save, as on its own Ctrl-C
+                    child.send_signal(signal.SIGTERM)
+                    try:
+                        returncode = child.wait(timeout=120)
+                    except subprocess.TimeoutExpired:
+                        child.kill()
+                        returncode = child.wait()
+                    raise
+        finally:
+            wall = round(time.perf_counter() - start, 1)
+            if spec.folder.is_dir():
+                _record_session(spec.folder, {"started": started.isoformat(timespec="seconds"), "action": action,
+                                              "wall_seconds": wall, "returncode": returncode})
+        return {**result, "action": action, "returncode": returncode, "wall_seconds": wall, "state": spec.state()}
+
+
+# -- demonstrations --------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class DemoJob:
+    """A demonstration dataset to record before the runs (a YAML ``demos:`` entry whose path is missing).
+
+    :param path: the dataset's path, as the YAML gives it (relative to ``cwd``)
+    :param episodes: ``episodes`` of the entry
+    :param env_kwargs: the training's environment arguments with the entry's ``env_kwargs`` over them
+    :param settings: ``noise``, ``suction_flip``, ``seed`` of the entry, where given
+    :param cwd: working directory
+    :param used_by: the algorithms whose runs load it
+    """
+
+    path: str
+    episodes: int
+    env_kwargs: dict[str, Any]
+    settings: dict[str, Any]
+    cwd: str
+    used_by: tuple[str, ...]
+
+    def command(self) -> list[str]:
+        # The same recording as train.py's: every episode kept (--all), DART settings of the entry.
+        cmd = [sys.executable, "-m", "agents.demos", "--episodes", str(self.episodes), "--all", "--output", self.path,
+               "--no-progress"]
+        for key, flag in (("noise", "--noise"), ("suction_flip", "--suction-flip"), ("seed", "--seed")):
+            if key in self.settings:
+                cmd += [flag, str(self.settings[key])]
+        if self.env_kwargs:
+            cmd += ["--env-kwargs", *(f"{k}:{json.dumps(v)}" for k, v in self.env_kwargs.items())]
+        return cmd
+
+
+def record_demos_job(job: DemoJob) -> dict[str, Any]:
+    """Record one dataset (a Ray task). :raise RuntimeError: the recording failed (its output in the message)"""
+    if Path(job.cwd, job.path).exists():
+        return {"path": job.path, "action": "present", "wall_seconds": 0.0}
+    start = time.perf_counter()
+    done = subprocess.run(job.command(), cwd=job.cwd, capture_output=True, text=True, stdin=subprocess.DEVNULL)
+    if done.returncode != 0:
+        raise RuntimeError(f"recording the demonstrations {job.path!r} failed (exit {done.returncode}): "
+                           f"{(done.stderr or done.stdout)[-2000:]}")
+    return {"path": job.path, "action": "recorded", "wall_seconds": round(time.perf_counter() - start, 1),
+            "output": done.stdout.strip()[-500:]}
+
+
+# -- planning --------------------------------------------------------------------------------------
+def _normalised(value):
+    """``value`` as a YAML file returns it (what config.yml holds), for comparison."""
+    return yaml.safe_load(yaml.safe_dump(value))
+
+
+def _train_parser() -> argparse.ArgumentParser:
+    from agents.training import build_parser  # the training stack (torch, SB3) is only needed from here on
+
+    return build_parser()
+
+
+def _supports_run_id(parser: argparse.ArgumentParser) -> bool:
+    return any(RUN_ID_FLAG in action.option_strings for action in parser._actions)
+
+
+def _is_own_flag(arg: str) -> bool:
+    """Whether ``arg`` is one of the flags the sweep sets, also as train.py's parser would read an abbreviation
+    (``--se 3``) or an attached value (``--seed=3``, ``-fDIR``)."""
+    name = arg.split("=", 1)[0]
+    if name in _OWN_TRAIN_FLAGS:
+        return True
+    if name.startswith("--"):
+        return len(name) > 2 and any(flag.startswith(name) for flag in _OWN_TRAIN_FLAGS if flag.startswith("--"))
+    return name.startswith("-f")
+
+
+def plan_sweep(algos: Sequence[str], seeds: Sequence[int], log_folder: str | Path, train_args: Sequence[str],
+               env_id: str = "JengaTower-v0", command: Sequence[str] | None = None,
+               cwd: str | Path | None = None) -> tuple[list[RunSpec], list[DemoJob]]:
+    """The runs and demonstration recordings of a sweep, every check done before any work.
+
+    :param algos: algorithms, distinct, each of :data:`agents.policies.ALGOS`
+    :param seeds: training seeds, distinct, >= 0
+    :param log_folder: ``-f`` of every run
+    :param train_args: ``train.py`` flags for every run (not those the sweep sets itself)
+    :param command: how to start ``train.py`` (default :func:`default_train_command`)
+    :param cwd: working directory of the runs (default this process's)
+    :raise SweepError: anything that would make a run fail or contradict an earlier one
+    """
+    from agents.policies import ALGOS
+    from agents.training import load_hyperparams
+
+    algos, seeds, train_args = list(algos), [int(s) for s in seeds], list(train_args)
+    if not algos:
+        raise SweepError("give at least one --algo")
+    unknown = [a for a in algos if a not in ALGOS]
+    if unknown:
+        raise SweepError(f"unknown --algo {unknown[0]!r}: choose from {list(ALGOS)}")
+    if len(set(algos)) < len(algos):
+        raise SweepError(f"--algo given twice: {sorted({a for a in algos if algos.count(a) > 1})}")
+    if not seeds:
+        raise SweepError("give at least one seed with --seeds")
+    if len(set(seeds)) < len(seeds):
+        raise SweepError(f"--seeds lists a seed more than once: {sorted({s for s in seeds if seeds.count(s) > 1})}")
+    if min(seeds) < 0:
+        raise SweepError(f"--seeds must be >= 0, got {min(seeds)}")
+    own = [a for a in train_args if _is_own_flag(a)]
+    if own:
+        raise SweepError(f"{own[0].split('=', 1)[0]} is (or abbreviates) a flag the sweep sets for every run; give "
+                         f"seeds with --seeds, algorithms with --algo, the folder with -f")
+    parser = _train_parser()
+    cwd = str(Path(cwd or os.getcwd()).resolve())
+    log_folder = str(Path(cwd, log_folder).resolve())
+    parser.prog = "python -m agents.sweep (a train.py flag)"
+    runs, demos = [], {}
+    for algo in algos:
+        args = parser.parse_args([*train_args, "--algo", algo, "--env", env_id])  # exits 2 on a bad flag
+        try:
+            hp = load_hyperparams(algo, env_id, args.hyperparams)
+        except (FileNotFoundError, ValueError) as exc:
+            raise SweepError(str(exc)) from None
+        env_kwargs = {**hp.get("env_kwargs", {}), **args.env_kwargs}
+        if args.demos and not Path(cwd, args.demos).exists():
+            raise SweepError(f"--demos {args.demos!r} does not exist")
+        demos_spec = args.demos or hp.get("demos")
+        if isinstance(demos_spec, dict) and not Path(cwd, str(demos_spec["path"])).exists():
+            _add_demo_job(demos, demos_spec, env_kwargs, cwd, algo)
+        expected = _normalised({"algo": algo, "env": env_id, "env_kwargs": env_kwargs, "hyperparams": hp,
+                                "demos": demos_spec})
+        n_envs = int(args.n_envs or hp.get("n_envs", 1))
+        for seed in seeds:
+            spec = RunSpec(algo=algo, env_id=env_id, seed=seed, log_folder=log_folder, train_args=tuple(train_args),
+                           target_steps=args.n_timesteps, final_eval_episodes=args.final_eval_episodes,
+                           num_cpus=n_envs, command=tuple(command or ()), cwd=cwd)
+            _check_same_experiment(spec, {**expected, "seed": seed})
+            runs.append(spec)
+    if command is None:
+        if not _supports_run_id(parser):
+            raise SweepError(f"train.py has no {RUN_ID_FLAG} flag yet: the sweep needs it to put seed S in "
+                             f"<env>_<S+1>")
+        runs = [replace(spec, command=tuple(default_train_command())) for spec in runs]
+    return runs, list(demos.values())
+
+
+def _add_demo_job(jobs: dict[str, DemoJob], spec: dict, env_kwargs: dict, cwd: str, algo: str) -> None:
+    """One job per dataset path; two configurations recording different data into one path is an error."""
+    if "episodes" not in spec:
+        raise SweepError(f"the demos entry for {spec['path']!r} ({algo}) has no 'episodes' to record")
+    job = DemoJob(path=str(spec["path"]), episodes=int(spec["episodes"]),
+                  env_kwargs={**env_kwargs, **spec.get("env_kwargs", {})},
+                  settings={k: spec[k] for k in ("noise", "suction_flip", "seed") if k in spec}, cwd=cwd,
+                  used_by=(algo,))
+    key = str(Path(cwd, job.path).resolve())
+    if key not in jobs:
+        jobs[key] = job
+        return
+    other = jobs[key]
+    if (other.episodes, other.env_kwargs, other.settings) != (job.episodes, job.env_kwargs, job.settings):
+        raise SweepError(f"{', '.join(other.used_by)} and {algo} would record different demonstrations into "
+                         f"{job.path!r}; give one of them another demos path")
+    jobs[key] = DemoJob(**{**asdict(other), "used_by": (*other.used_by, algo)})
+
+
+def _check_same_experiment(spec: RunSpec, expected: dict) -> None:
+    config = _read_yaml(spec.folder / "config.yml")
+    if not config:
+        return
+    differing = [k for k in _IDENTITY_KEYS if _normalised(config.get(k)) != expected.get(k)]
+    if differing:
+        raise SweepError(f"{spec.folder} was made with other settings ({', '.join(differing)} differ from this "
+                         f"command's); use another -f folder, or the command that made it")
+
+
+# -- running ---------------------------------------------------------------------------------------
+def run_sweep(runs: list[RunSpec], demo_jobs: list[DemoJob], address: str | None = None,
+              progress: bool = True) -> list[dict[str, Any]]:
+    """Record the demonstrations, then bring every run to its target (:func:`train_one`), over Ray when
+    ``address`` is given.
+
+    :return: one result of :func:`train_one` per run (a run whose task failed: ``action`` "failed")
+    """
+    from agents.distributed import ray_runtime
+
+    def report(index: int, result: dict) -> None:
+        verdict = "ok" if result["returncode"] == 0 else f"FAILED (exit {result['returncode']}, see {result['log']})"
+        print(f"{result['algo']} seed {result['seed']}: {result['action']}, {result['wall_seconds']:.0f} s, "
+              f"{result['state']} - {verdict}", file=sys.stderr, flush=True)
+
+    def go() -> list[dict]:
+        if demo_jobs:
+            print(f"recording {len(demo_jobs)} demonstration dataset(s) first: "
+                  f"{', '.join(j.path for j in demo_jobs)}", file=sys.stderr, flush=True)
+            ray_map(record_demos_job, demo_jobs, address, desc="demonstrations", progress=progress)
+        try:
+            # cancel_grace: on Ctrl-C, time for train.py to save a model and a replay buffer of 200+ MB.
+            return ray_map(train_one, runs, address, desc="runs", num_cpus=lambda spec: spec.num_cpus,
+                           max_retries=2, on_result=report, progress=progress, cancel_grace=180)
+        except TaskError as exc:
+            for index, error in exc.errors.items():
+                spec = runs[index]
+                print(f"{spec.algo} seed {spec.seed}: the task failed: {error}", file=sys.stderr)
+                exc.results[index] = {"algo": spec.algo, "seed": spec.seed, "run": str(spec.folder),
+                                      "action": "failed", "returncode": None, "state": spec.state(),
+                                      "wall_seconds": 0.0, "log": str(spec.log), "error": str(error)}
+            return exc.results
+
+    if address is None:
+        return go()
+    with ray_runtime(address):  # one runtime for the recordings and the runs
+        return go()
+
+
+# -- the summary -----------------------------------------------------------------------------------
+def _closing(folder: Path) -> dict[str, Any] | None:
+    """The learned policy's row of the closing comparison (``comparison/results.json``), with the expert's rate."""
+    path = folder / "comparison" / "results.json"
+    if not path.is_file():
+        return None
+    summary = json.loads(path.read_text()).get("summary", {})
+    learned = [k for k in summary if k not in ("scripted", "random")]
+    if not learned:
+        return None
+    row = summary[learned[0]]
+    expert = summary.get("scripted", {})
+    return {"episodes": row.get("episodes"), "block_success": row.get("block_success"),
+            "block_success_ci95": row.get("block_success_ci95"), "tower_episodes": row.get("tower_episodes", 0),
+            "tower_success": row.get("tower_success"), "tower_success_ci95": row.get("tower_success_ci95"),
+            "expert_block_success": expert.get("block_success")}
+
+
+def _evaluations(folder: Path) -> tuple[np.ndarray, np.ndarray] | None:
+    """(timesteps (n,), success rate (n,) over the episodes of each evaluation), or None."""
+    path = folder / "evaluations.npz"
+    if not path.is_file():
+        return None
+    with np.load(path) as data:
+        steps, successes = np.asarray(data["timesteps"]), np.asarray(data["successes"], dtype=float)
+    if len(steps) == 0:
+        return None
+    return steps.astype(int), successes.reshape(len(steps), -1).mean(axis=1)
+
+
+def collect_runs(log_folder: str | Path) -> list[dict[str, Any]]:
+    """Every run folder ``<log_folder>/<algo>/<env>_<n>/`` with a ``config.yml``, as a record: ``algo``, ``env``,
+    ``seed``, ``run``, ``steps``, ``target_steps``, ``closing`` (:func:`_closing`), ``last_eval`` (the last
+    periodic evaluation), ``wall_seconds`` (every session the sweep ran, else ``timing.yml``'s last session;
+    ``wall_source`` says which) and ``curve`` (timesteps, success rates)."""
+    root = Path(log_folder)
+    records = []
+    for config_path in sorted(root.glob("*/*/config.yml")):
+        folder = config_path.parent
+        if not folder.name.rsplit("_", 1)[-1].isdigit():
+            continue  # e.g. <run>.abandoned-1
+        config = _read_yaml(config_path)
+        curve = _evaluations(folder)
+        sweep_wall = _read_yaml(folder / SWEEP_TIMING).get("wall_seconds")
+        session_wall = _read_yaml(folder / "timing.yml").get("wall_seconds_this_session")
+        records.append({
+            "algo": config.get("algo", folder.parent.name), "env": config.get("env", folder.name.rsplit("_", 1)[0]),
+            "seed": config.get("seed"), "run": str(folder.relative_to(root)), "steps": _steps_done(folder),
+            "target_steps": config.get("n_timesteps"), "closing": _closing(folder),
+            "last_eval": None if curve is None else {"timesteps": int(curve[0][-1]), "success": float(curve[1][-1])},
+            "wall_seconds": sweep_wall if sweep_wall is not None else session_wall,
+            "wall_source": "sweep sessions" if sweep_wall is not None else
+            ("last session (timing.yml)" if session_wall is not None else None),
+            "curve": None if curve is None else (curve[0].tolist(), curve[1].tolist()),
+        })
+    return records
+
+
+@contextmanager
+def _seeded_global_rng(seed: int) -> Iterator[None]:
+    """numpy's global generator seeded for the block, its state put back after: rliable's bootstrap draws its
+    resamples from ``np.random`` and ignores its ``random_state`` argument (rliable 1.2)."""
+    state = np.random.get_state()
+    np.random.seed(seed)
+    try:
+        yield
+    finally:
+        np.random.set_state(state)
+
+
+def _rliable():
+    """rliable's ``library`` and ``metrics`` modules, or an ImportError that says what to install."""
+    try:
+        from rliable import library, metrics
+    except Exception as exc:  # arch 7 (rliable's bootstrap) fails at import under pandas 3 with a TypeError
+        raise ImportError(f"the sweep summary needs rliable, which failed to import ({type(exc).__name__}: {exc}); "
+                          f"rliable 1.2 needs arch < 8, which needs pandas < 3: pip install 'pandas<3'") from exc
+    return library, metrics
+
+
+def _interval_estimates(values: Sequence[float], reps: int, seed: int) -> dict[str, Any]:
+    """IQM and mean of per-seed scores with 95% stratified-bootstrap CIs (rliable, one task)."""
+    library, metrics = _rliable()
+
+    scores = np.asarray(values, dtype=float).reshape(-1, 1)  # (seeds, tasks)
+    with _seeded_global_rng(seed):
+        point, ci = library.get_interval_estimates(
+            {"x": scores}, lambda x: np.array([metrics.aggregate_iqm(x), metrics.aggregate_mean(x)]), reps=reps)
+    return {"n": len(values), "iqm": float(point["x"][0]), "iqm_ci95": [float(v) for v in ci["x"][:, 0]],
+            "mean": float(point["x"][1]), "mean_ci95": [float(v) for v in ci["x"][:, 1]]}
+
+
+def curve_band(curves: Sequence[tuple[Sequence[int], Sequence[float]]], reps: int = DEFAULT_REPS,
+               seed: int = 0) -> dict[str, list[float]]:
+    """The mean over seeds of learning curves and a 95% bootstrap CI of that mean at each step (rliable's
+    stratified bootstrap over seeds).
+
+    The curves are compared at the evaluation steps they all have; if they share none (different
+    ``--eval-freq``), each is interpolated linearly onto the union of their steps within the range they all
+    cover.
+
+    :param curves: per seed, (timesteps, success rate at each)
+    :return: ``timesteps``, ``mean``, ``ci95_low``, ``ci95_high``, ``seeds``
+    """
+    library, metrics = _rliable()
+
+    if not curves or any(len(steps) == 0 for steps, _ in curves):
+        raise ValueError("curve_band needs at least one curve, each with at least one point")
+    # step -> rate, sorted; a step evaluated twice (a resumed run) keeps its later value.
+    by_step = [dict(sorted({int(s): float(r) for s, r in zip(steps, rates, strict=True)}.items()))
+               for steps, rates in curves]
+    common = sorted(set.intersection(*(set(d) for d in by_step)))
+    if common:
+        grid = np.array(common)
+        rows = [np.array([d[s] for s in common]) for d in by_step]
+    else:
+        lo, hi = max(min(d) for d in by_step), min(max(d) for d in by_step)
+        if lo > hi:
+            raise ValueError("the curves cover no common range of steps")
+        grid = np.array(sorted(s for d in by_step for s in d if lo <= s <= hi))
+        grid = np.unique(grid)
+        rows = [np.interp(grid, list(d), list(d.values())) for d in by_step]
+    scores = np.stack(rows)[:, None, :]  # (seeds, 1 task, steps)
+    with _seeded_global_rng(seed):
+        point, ci = library.get_interval_estimates({"x": scores}, metrics.aggregate_mean, reps=reps)
+    return {"timesteps": grid.tolist(), "mean": point["x"].tolist(), "ci95_low": ci["x"][0].tolist(),
+            "ci95_high": ci["x"][1].tolist(), "seeds": len(curves)}
+
+
+_METRICS = (("closing_block_success", "closing comparison, per-block success"),
+            ("closing_tower_success", "closing comparison, whole tower"),
+            ("last_eval_success", "last periodic evaluation"))
+
+
+def _metric_values(runs: list[dict]) -> dict[str, list[float]]:
+    values: dict[str, list[float]] = {key: [] for key, _ in _METRICS}
+    for r in runs:
+        closing = r["closing"]
+        if closing and closing["block_success"] is not None:
+            values["closing_block_success"].append(float(closing["block_success"]))
+        if closing and closing.get("tower_episodes") and closing["tower_success"] is not None:
+            values["closing_tower_success"].append(float(closing["tower_success"]))
+        if r["last_eval"]:
+            values["last_eval_success"].append(r["last_eval"]["success"])
+    return values
+
+
+def summarize_sweep(log_folder: str | Path, reps: int = DEFAULT_REPS, seed: int = 0) -> dict[str, Any]:
+    """The summary across seeds of every run in ``log_folder`` (module docstring), written to
+    ``sweep_summary.json``, ``.md`` and ``.png`` there.
+
+    :param reps: bootstrap resamples of each interval
+    :param seed: of the bootstrap
+    :return: what ``sweep_summary.json`` holds
+    :raise FileNotFoundError: no run folder in ``log_folder``
+    """
+    if reps < 1:
+        raise ValueError(f"reps must be >= 1, got {reps}")
+    root = Path(log_folder)
+    runs = collect_runs(root)
+    if not runs:
+        raise FileNotFoundError(f"no run folders (<algo>/<env>_<n>/config.yml) in {str(root)!r}")
+    envs = sorted({r["env"] for r in runs})
+    groups: dict[str, list[dict]] = {}
+    for r in sorted(runs, key=lambda r: (r["algo"], r["env"], r["seed"] if r["seed"] is not None else -1)):
+        label = r["algo"].upper() if len(envs) == 1 else f"{r['algo'].upper()} {r['env']}"
+        groups.setdefault(label, []).append(r)
+    aggregates, bands = {}, {}
+    for label, members in groups.items():
+        values = _metric_values(members)
+        aggregates[label] = {key: _interval_estimates(v, reps, seed) for key, v in values.items() if v}
+        walls = [float(m["wall_seconds"]) for m in members if m["wall_seconds"] is not None]
+        if walls:
+            aggregates[label]["wall_seconds"] = {"n": len(walls), "mean": float(np.mean(walls)),
+                                                 "min": min(walls), "max": max(walls)}
+        curves = [m["curve"] for m in members if m["curve"]]
+        if curves:
+            bands[label] = curve_band(curves, reps, seed)
+    payload = {"log_folder": str(root), "reps": reps, "bootstrap_seed": seed,
+               "interval": "95% percentile stratified bootstrap (rliable.library.get_interval_estimates) over seeds",
+               "runs": [{k: v for k, v in r.items() if k != "curve"} for r in runs], "aggregates": aggregates,
+               "curves": bands}
+    atomic_write(root / f"{SUMMARY}.json", lambda tmp: tmp.write_text(json.dumps(payload, indent=2)))
+    markdown = _markdown(groups, aggregates, reps)
+    atomic_write(root / f"{SUMMARY}.md", lambda tmp: tmp.write_text(markdown))
+    fig = _figure(groups, aggregates, bands, envs)
+    atomic_write(root / f"{SUMMARY}.png", lambda tmp: fig.savefig(tmp, dpi=100, format="png"))
+    return payload
+
+
+def _pct(value: float | None) -> str:
+    return "-" if value is None else f"{value:.1%}"
+
+
+def _with_ci(value: float | None, ci: Sequence[float] | None) -> str:
+    if value is None:
+        return "-"
+    return _pct(value) if not ci else f"{value:.1%} [{ci[0]:.1%}, {ci[1]:.1%}]"
+
+
+def _markdown(groups: dict[str, list[dict]], aggregates: dict, reps: int) -> str:
+    lines = ["# Sweep summary", "", "## Per seed", "",
+             "| algo | seed | run | steps | closing per-block success [95% CI] | whole tower | last periodic eval | "
+             "wall time |", "|---|---|---|---|---|---|---|---|"]
+    for label, members in groups.items():
+        for r in members:
+            c = r["closing"] or {}
+            tower = "-" if not c.get("tower_episodes") else \
+                f"{_with_ci(c.get('tower_success'), c.get('tower_success_ci95'))} of {c['tower_episodes']}"
+            closing = "-" if not c else f"{_with_ci(c['block_success'], c['block_success_ci95'])} of {c['episodes']}"
+            last = "-" if not r["last_eval"] else f"{r['last_eval']['success']:.0%} at {r['last_eval']['timesteps']}"
+            wall = "-" if r["wall_seconds"] is None else f"{float(r['wall_seconds']) / 60:.1f} min"
+            steps = f"{r['steps']}/{r['target_steps']}"
+            lines.append(f"| {label} | {r['seed']} | `{r['run']}` | {steps} | {closing} | {tower} | {last} | {wall} |")
+    lines += ["", f"## Across seeds (95% stratified-bootstrap CIs, rliable, {reps} resamples)", "",
+              "| algo | score | seeds | IQM [95% CI] | mean [95% CI] |", "|---|---|---|---|---|"]
+    for label, agg in aggregates.items():
+        for key, title in _METRICS:
+            if key in agg:
+                a = agg[key]
+                lines.append(f"| {label} | {title} | {a['n']} | {_with_ci(a['iqm'], a['iqm_ci95'])} | "
+                             f"{_with_ci(a['mean'], a['mean_ci95'])} |")
+        if "wall_seconds" in agg:
+            w = agg["wall_seconds"]
+            lines.append(f"| {label} | wall time per run | {w['n']} | - | {w['mean'] / 60:.1f} min "
+                         f"({w['min'] / 60:.1f}-{w['max'] / 60:.1f}) |")
+    lines += ["", "The IQM is the mean of the middle 50% of seeds; with fewer than four seeds it trims none and "
+              "equals the mean.", ""]
+    return "\n".join(lines)
+
+
+def _figure(groups: dict[str, list[dict]], aggregates: dict, bands: dict, envs: list[str]):
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(11, 4.2))
+    curves_ax, final_ax = fig.subplots(1, 2, gridspec_kw={"width_ratios": [2.2, 1]})
+    colours = [f"C{i}" for i in range(10)]
+    used: set[str] = set()
+    for i, (label, members) in enumerate(groups.items()):
+        colour = colours[i % len(colours)]
+        for m in members:
+            if m["curve"]:
+                curves_ax.plot(*m["curve"], color=colour, lw=0.8, alpha=0.35)
+        if label in bands:
+            b = bands[label]
+            curves_ax.plot(b["timesteps"], b["mean"], color=colour, lw=2, marker="o", ms=3,
+                           label=f"{label}: mean of {b['seeds']} seeds")
+            curves_ax.fill_between(b["timesteps"], b["ci95_low"], b["ci95_high"], color=colour, alpha=0.2)
+        scores = _metric_values(members)
+        key = "closing_block_success" if scores["closing_block_success"] else "last_eval_success"
+        used.add(key)
+        jitter = np.linspace(-0.12, 0.12, max(len(scores[key]), 1))
+        final_ax.scatter(i + jitter[: len(scores[key])], scores[key], color=colour, s=18, alpha=0.8, zorder=3)
+        agg = aggregates[label].get(key)
+        if agg:
+            for offset, name, marker in ((-0.25, "iqm", "s"), (0.25, "mean", "D")):
+                lo, hi = agg[f"{name}_ci95"]
+                final_ax.errorbar(i + offset, agg[name], yerr=[[agg[name] - lo], [hi - agg[name]]], color=colour,
+                                  marker=marker, ms=5, capsize=3)
+    curves_ax.plot([], [], color="grey", lw=6, alpha=0.3, label="band: 95% bootstrap CI of the mean over seeds")
+    curves_ax.plot([], [], color="grey", lw=0.8, alpha=0.5, label="thin: one seed each")
+    curves_ax.set_xlabel("training steps")
+    curves_ax.set_ylabel("success rate (periodic evaluation)")
+    curves_ax.set_ylim(-0.02, 1.02)
+    curves_ax.grid(alpha=0.3)
+    curves_ax.legend(fontsize=7, loc="lower right")
+    curves_ax.set_title(f"{', '.join(envs)}: learning curves across seeds", fontsize=10)
+    final_ax.set_xticks(range(len(groups)), list(groups))
+    final_ax.set_xlim(-0.6, len(groups) - 0.4)
+    final_ax.set_ylim(-0.02, 1.02)
+    final_ax.grid(alpha=0.3, axis="y")
+    if used:  # a group without a closing comparison shows its last periodic evaluation
+        what = "closing per-block success" if "closing_block_success" in used else "last periodic evaluation"
+        final_ax.set_ylabel(what + (" (or last evaluation)" if len(used) > 1 else "") + " per seed (dots)")
+    final_ax.set_title("IQM (square), mean (diamond), 95% CIs", fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+# -- command line ----------------------------------------------------------------------------------
+def build_parser() -> argparse.ArgumentParser:
+    # allow_abbrev=False: train.py's --seed must not pass for an abbreviation of --seeds.
+    parser = argparse.ArgumentParser(prog="python -m agents.sweep", allow_abbrev=False,
+                                     description=__doc__.splitlines()[0],
+                                     epilog="Any other flag is train.py's and goes to every run.")
+    from agents.policies import ALGOS
+
+    parser.add_argument("--algo", action="append", default=[], choices=list(ALGOS),
+                        help="an algorithm (repeat for several)")
+    parser.add_argument("--seeds", type=int, nargs="+", default=[], metavar="SEED", help="training seeds")
+    parser.add_argument("-f", "--log-folder", required=True, metavar="DIR",
+                        help="the sweep's folder: runs in DIR/<algo>/<env>_<n>/")
+    parser.add_argument("--env", default="JengaTower-v0", help="environment id")
+    add_ray_argument(parser, "the training runs")
+    parser.add_argument("--summarize-only", action="store_true", help="only write the summary of the runs in -f")
+    parser.add_argument("--reps", type=int, default=DEFAULT_REPS,
+                        help=f"bootstrap resamples per interval (default {DEFAULT_REPS})")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m agents.sweep``: the runs, then the summary (:func:`summarize_sweep`) of ``-f``.
+
+    :return: 0, or 1 when a run did not finish (usage errors exit 2, Ctrl-C 130)
+    """
+    from agents.distributed import RayConnectionError
+
+    parser = build_parser()
+    args, train_args = parser.parse_known_args(argv)
+    if args.reps < 1:
+        parser.error(f"--reps must be >= 1, got {args.reps}")
+    failed = []
+    if not args.summarize_only:
+        if not args.algo:
+            parser.error("give at least one --algo (or --summarize-only)")
+        try:
+            runs, demo_jobs = plan_sweep(args.algo, args.seeds, args.log_folder, train_args, env_id=args.env)
+        except SweepError as exc:
+            parser.error(str(exc))
+        for spec in runs:
+            print(f"{spec.algo} seed {spec.seed}: {spec.folder} ({spec.state()})", file=sys.stderr)
+        previous = signal.signal(signal.SIGTERM, signal.default_int_handler)  # a kill stops the runs as Ctrl-C does
+        try:
+            results = run_sweep(runs, demo_jobs, args.ray_address, progress=not args.no_progress)
+        except (RayConnectionError, TaskError) as exc:
+            parser.exit(2, f"error: {exc}\n")
+        except KeyboardInterrupt:
+            parser.exit(130, "\ninterrupted: the runs were stopped (train.py saves on SIGTERM); run the same "
+                             "command again to continue them\n")
+        finally:
+            signal.signal(signal.SIGTERM, previous)
+        failed = [r for r in results if r["returncode"] != 0 or r["state"] != "finished"]
+    elif train_args:
+        parser.error(f"--summarize-only takes no train.py flags, got {' '.join(train_args)}")
+    try:
+        summarize_sweep(args.log_folder, reps=args.reps)
+    except FileNotFoundError as exc:
+        parser.exit(2, f"error: {exc}\n")
+    root = Path(args.log_folder)
+    print((root / f"{SUMMARY}.md").read_text())
+    print(f"wrote {root / SUMMARY}.json, .md and .png", file=sys.stderr)
+    if failed:
+        print(f"{len(failed)} run(s) did not finish: {', '.join(r['run'] for r in failed)} (logs in "
+              f"{root / LOGS}); run the same command again to continue them", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
