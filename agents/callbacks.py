@@ -4,6 +4,7 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import gymnasium as gym
@@ -12,38 +13,99 @@ from stable_baselines3.common.callbacks import BaseCallback
 
 import jenga_gym  # noqa: F401  (registers the environment)
 from agents.rollout import episode_options, run_episode
-from agents.runs import model_file, read_evaluations, save_model, write_evaluations, write_progress
+from agents.runs import (
+    model_file,
+    read_block_outcomes,
+    read_evaluations,
+    save_model,
+    write_evaluations,
+    write_progress,
+)
 
-__all__ = ["EVAL_SEED_OFFSET", "SuccessEval", "Checkpoint"]
+__all__ = ["EVAL_SEED_OFFSET", "ChainEval", "SuccessEval", "Checkpoint"]
 
 # The periodic evaluation's episode i runs seed EVAL_SEED_OFFSET + training seed + i, away from
 # the seeds the closing comparison and the demonstrations start at.
 EVAL_SEED_OFFSET = 10_000
+CHAIN_SEED_OFFSET = 1_000  # chained episodes: EVAL_SEED_OFFSET + seed + 1 000 + i
+TOWER_SEED_OFFSET = 2_000  # the k-th whole build: EVAL_SEED_OFFSET + seed + 2 000 + k
+
+
+@dataclass(frozen=True)
+class ChainEval:
+    """Chained episodes in the periodic evaluation, so that the best model is chosen on chaining.
+
+    :param episodes: chained episodes per evaluation (0: none)
+    :param env_kwargs: their environment arguments over the training's (default: a whole layer,
+        3 blocks, from layers spread as :func:`agents.rollout.episode_options` spreads them)
+    :param tower_every: also one whole 54-block build every this many evaluations (0: never)
+    """
+
+    episodes: int = 0
+    env_kwargs: dict = field(default_factory=lambda: {"blocks_per_episode": 3})
+    tower_every: int = 0
+
+    def __post_init__(self) -> None:
+        for name in ("episodes", "tower_every"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= 10_000:
+                raise ValueError(f"chain_eval.{name} must be an int in [0, 10000], got {value!r}")
+        if not isinstance(self.env_kwargs, dict):
+            raise ValueError(f"chain_eval.env_kwargs must be a mapping, got {self.env_kwargs!r}")
+
+    @classmethod
+    def from_yaml(cls, entry: dict | None) -> ChainEval:
+        """From the YAML's ``chain_eval: {episodes, env_kwargs, tower_every}`` (absent: no chained evaluation)."""
+        entry = dict(entry or {})
+        unknown = set(entry) - {"episodes", "env_kwargs", "tower_every"}
+        if unknown:
+            raise ValueError(f"chain_eval has unknown keys {sorted(unknown)}; valid: episodes, env_kwargs, tower_every")
+        return cls(**entry)
+
+
+# The tracks of the periodic evaluation: single blocks as trained, chained episodes, whole builds.
+TOWER_KWARGS = {"blocks_per_episode": 54, "start_layers": 0, "start_held": 0.0}
 
 
 class SuccessEval(BaseCallback):
-    """Success rate of the policy on the same ``eval_episodes`` seeded episodes every ``eval_freq``
-    steps (and at the start): appended to ``evaluations.npz``, logged as ``eval/success_rate``,
-    and the model saved as ``best_model.zip`` when it is the best so far. A resumed run's curve
-    goes on from the saved one.
+    """Success of the policy on the same seeded episodes every ``eval_freq`` steps (and at the
+    start), appended to the run's evaluation files (:func:`agents.runs.evaluations_file`) and
+    logged (``eval/success_rate``, ``eval/chain_block_rate``, ``eval/tower_success``); the model
+    is saved as ``best_model.zip`` when its selection score is the best so far: the chained
+    episodes' share of blocks placed when ``chain`` has episodes, else the single-block success.
+    A resumed run's curves go on from the saved ones.
 
     :param run: the run folder
-    :param env_id: the environment to evaluate in (a copy of its own, made here)
-    :param env_kwargs: its keyword arguments; also give the episodes' reset options
-        (:func:`agents.evaluate.episode_options`)
+    :param env_id: the environment to evaluate in (copies of its own, made here)
+    :param env_kwargs: the training's keyword arguments; also give the episodes' reset options
+        (:func:`agents.rollout.episode_options`)
     :param eval_freq: steps between evaluations (0: never periodically)
-    :param eval_episodes: episodes per evaluation
+    :param eval_episodes: single-block episodes per evaluation
     :param seed: the training seed
+    :param chain: the chained episodes and whole builds to add (default none)
     """
 
-    def __init__(self, run: Path, env_id: str, env_kwargs: dict, eval_freq: int, eval_episodes: int, seed: int):
+    def __init__(self, run: Path, env_id: str, env_kwargs: dict, eval_freq: int, eval_episodes: int, seed: int,
+                 chain: ChainEval | None = None):
         super().__init__()
-        self.run, self.env_kwargs = run, env_kwargs
+        self.run, self.env_kwargs, self.chain = run, env_kwargs, chain or ChainEval()
         self.eval_freq, self.eval_episodes, self.first_seed = eval_freq, eval_episodes, EVAL_SEED_OFFSET + seed
         self.env = gym.make(env_id, **env_kwargs)
+        self.chain_kwargs = {**env_kwargs, **self.chain.env_kwargs}
+        self.chain_env = gym.make(env_id, **self.chain_kwargs) if self.chain.episodes else None
+        self.tower_env = gym.make(env_id, **{**env_kwargs, **TOWER_KWARGS}) if self.chain.tower_every else None
         self.timesteps, self.success = read_evaluations(run)
-        self.best = float(np.max(np.mean(self.success, axis=1))) if self.timesteps else -1.0
+        self.tracks = {track: (*read_evaluations(run, track), read_block_outcomes(run, track))
+                       for track in ("chain", "tower")}
+        scores = self._scores()
+        self.best = max(scores) if scores else -1.0
         self._last = self.timesteps[-1] if self.timesteps else 0
+
+    def _scores(self) -> list[float]:
+        """The selection score of every evaluation so far."""
+        if self.chain.episodes:
+            return [float(np.mean(blocks)) for blocks in self.tracks["chain"][2]]
+        return [float(np.mean(rate)) for rate in self.success]
 
     def _on_training_start(self) -> None:
         if self.eval_freq > 0 and not self.timesteps:  # the starting point of the curve
@@ -56,25 +118,53 @@ class SuccessEval(BaseCallback):
             self.evaluate()
         return True
 
+    def _episodes(self, env: gym.Env, env_kwargs: dict, first_seed: int, n: int) -> list:
+        return [run_episode(self.model, env, first_seed + i, episode_options(env, env_kwargs, i)) for i in range(n)]
+
+    def _record(self, track: str, results: list) -> float:
+        """Append a chained track's results; :return: its share of blocks placed"""
+        steps, successes, blocks = self.tracks[track]
+        steps.append(int(self.num_timesteps))
+        successes.append([float(r.success) for r in results])
+        blocks.append([1.0] * sum(r.blocks_placed for r in results)
+                      + [0.0] * sum(r.blocks_to_place - r.blocks_placed for r in results))
+        write_evaluations(self.run, steps, successes, track, blocks)
+        return float(np.mean(blocks[-1]))
+
     def evaluate(self) -> float:
-        """Run the evaluation episodes now; :return: their success rate"""
-        results = [run_episode(self.model, self.env, self.first_seed + i,
-                               episode_options(self.env, self.env_kwargs, i)) for i in range(self.eval_episodes)]
+        """Run the evaluation episodes now; :return: the selection score (see the class)"""
+        results = self._episodes(self.env, self.env_kwargs, self.first_seed, self.eval_episodes)
         rate = [float(r.success) for r in results]
         self.timesteps.append(int(self.num_timesteps))
         self.success.append(rate)
         mean = float(np.mean(rate))
         self.logger.record("eval/success_rate", mean)
-        print(f"[eval] {self.num_timesteps} steps: success {mean:.0%} over {self.eval_episodes} episodes", flush=True)
+        line = f"[eval] {self.num_timesteps} steps: success {mean:.0%} over {self.eval_episodes} episodes"
         write_evaluations(self.run, self.timesteps, self.success)
-        if mean >= self.best:  # ties go to the later, longer-trained model
-            self.best = mean
+        score = mean
+        if self.chain_env is not None:
+            chained = self._episodes(self.chain_env, self.chain_kwargs, self.first_seed + CHAIN_SEED_OFFSET,
+                                     self.chain.episodes)
+            score = self._record("chain", chained)
+            self.logger.record("eval/chain_block_rate", score)
+            line += f"; chained: {score:.0%} of blocks placed over {self.chain.episodes} episodes"
+        if self.tower_env is not None and (len(self.timesteps) - 1) % self.chain.tower_every == 0:
+            k = len(self.tracks["tower"][0])
+            build = self._episodes(self.tower_env, TOWER_KWARGS, self.first_seed + TOWER_SEED_OFFSET + k, 1)
+            self._record("tower", build)
+            self.logger.record("eval/tower_success", float(build[0].success))
+            line += f"; whole build: {build[0].blocks_placed}/{build[0].blocks_to_place} placed"
+        print(line, flush=True)
+        if score >= self.best:  # ties go to the later, longer-trained model
+            self.best = score
             save_model(self.model, self.run / "best_model.zip", with_buffer=False)
-        return mean
+        return score
 
     def close(self) -> None:
-        """Close the evaluation environment."""
-        self.env.close()
+        """Close the evaluation environments."""
+        for env in (self.env, self.chain_env, self.tower_env):
+            if env is not None:
+                env.close()
 
 
 class Checkpoint(BaseCallback):

@@ -30,7 +30,7 @@ import yaml
 from agents.cli import atomic_write
 
 __all__ = ["CONFIG", "EVALUATIONS", "next_run_folder", "model_file", "save_model", "write_yaml", "write_progress",
-           "read_evaluations", "write_evaluations"]
+           "evaluations_file", "read_evaluations", "read_block_outcomes", "write_evaluations"]
 
 CONFIG = "config.yml"
 EVALUATIONS = "evaluations.npz"
@@ -83,20 +83,40 @@ def write_progress(run: Path, timesteps: int) -> None:
     write_yaml(run / PROGRESS, {"num_timesteps": int(timesteps)})
 
 
-def read_evaluations(run: Path) -> tuple[list[int], list[list[float]]]:
-    """(timesteps, success of each episode) of the periodic evaluation so far; empty without ``evaluations.npz``."""
-    path = run / EVALUATIONS
+def evaluations_file(run: Path, track: str = "single") -> Path:
+    """The periodic evaluation's file of a track: ``evaluations.npz`` for single blocks (rl-zoo's
+    name), ``evaluations_<track>.npz`` for the chained ones (``chain``, ``tower``)."""
+    return run / (EVALUATIONS if track == "single" else f"evaluations_{track}.npz")
+
+
+def read_evaluations(run: Path, track: str = "single") -> tuple[list[int], list[list[float]]]:
+    """(timesteps, success of each episode) of a track's periodic evaluation so far; empty without its file."""
+    path = evaluations_file(run, track)
     if not path.exists():
         return [], []
     with np.load(path) as data:
         return data["timesteps"].tolist(), data["successes"].tolist()
 
 
-def write_evaluations(run: Path, timesteps: list[int], successes: list[list[float]]) -> None:
-    """``evaluations.npz``: ``timesteps`` (n,) and ``successes`` (n, episodes)."""
+def read_block_outcomes(run: Path, track: str) -> list[list[float]]:
+    """Whether each attempted block of a chained track's evaluations was placed (1) or not (0)."""
+    path = evaluations_file(run, track)
+    if not path.exists():
+        return []
+    with np.load(path) as data:
+        return data["blocks"].tolist() if "blocks" in data else data["successes"].tolist()
+
+
+def write_evaluations(run: Path, timesteps: list[int], successes: list[list[float]], track: str = "single",
+                      blocks: list[list[float]] | None = None) -> None:
+    """A track's evaluation file: ``timesteps`` (n,), ``successes`` (n, episodes) and, for chained
+    episodes, ``blocks`` (n, blocks attempted): 1 for each block placed."""
+    arrays = {"timesteps": np.array(timesteps), "successes": np.array(successes)}
+    if blocks is not None:
+        arrays["blocks"] = np.array(blocks)
 
     def write(tmp: Path) -> None:
         with open(tmp, "wb") as f:  # closed before the rename
-            np.savez(f, timesteps=np.array(timesteps), successes=np.array(successes))
+            np.savez(f, **arrays)
 
-    atomic_write(run / EVALUATIONS, write)
+    atomic_write(evaluations_file(run, track), write)

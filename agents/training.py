@@ -39,6 +39,8 @@ from agents.runs import (
     EVALUATIONS,
     model_file,
     next_run_folder,
+    read_block_outcomes,
+    read_evaluations,
     replay_buffer_file,
     save_model,
     write_progress,
@@ -57,7 +59,7 @@ CHECKOUT_HYPERPARAMS = Path(__file__).resolve().parent.parent / "hyperparams"
 DEFAULTS: dict[str, int] = {"n_timesteps": 100_000, "n_envs": 1, "pretrain_epochs": 0, "eval_episodes": 20}
 # Keys of a hyperparameter entry that are not arguments of the algorithm.
 _OWN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "demos", "pretrain_epochs", "torch_threads", "eval_episodes",
-             "hold_actor_steps", "bc_steps")
+             "hold_actor_steps", "bc_steps", "chain_eval")
 
 
 # -- hyperparameters -----------------------------------------------------------------------------
@@ -161,6 +163,7 @@ class TrainConfig:
         if self.run_id is not None and (isinstance(self.run_id, bool) or not isinstance(self.run_id, int)
                                         or self.run_id < 1):
             raise ValueError(f"run_id must be an int >= 1, got {self.run_id!r}")
+        self.chain_eval  # noqa: B018  (a bad chain_eval entry is refused before a run folder is made)
         if self.anchored and not self.demos:
             raise ValueError("hold_actor_steps and bc_steps need demonstrations: give --demos or a demos entry in "
                              "the YAML")
@@ -233,6 +236,14 @@ class TrainConfig:
     def bc_steps(self) -> int:
         """Behaviour-cloning steps after each gradient step (:class:`agents.finetune.DemoAnchor`), from the YAML."""
         return int(self.hyperparams.get("bc_steps", 0))
+
+    @property
+    def chain_eval(self):
+        """The chained episodes and whole builds of the periodic evaluation
+        (:class:`agents.callbacks.ChainEval`), from the YAML's ``chain_eval`` entry."""
+        from agents.callbacks import ChainEval  # imports SB3: not needed for --help
+
+        return ChainEval.from_yaml(self.hyperparams.get("chain_eval"))
 
     @property
     def anchored(self) -> bool:
@@ -361,7 +372,7 @@ class Experiment:
         self.model = self._resumed_model() if config.resume else self._new_model()
         self.callbacks = self._demo_callbacks()
         self.evaluator = SuccessEval(self.run_folder, config.env_id, config.env_kwargs, config.eval_freq,
-                                     config.eval_episodes, config.seed)
+                                     config.eval_episodes, config.seed, config.chain_eval)
         self.callbacks += [self.evaluator, Checkpoint(self.run_folder, config.env_id, config.save_freq)]
 
     def _new_model(self):
@@ -482,8 +493,15 @@ class Experiment:
     def _learning_curve(self) -> None:
         from jenga_gym.plots import plot_learning_curve
 
-        with np.load(self.run_folder / EVALUATIONS) as data:
-            fig = plot_learning_curve({self.run_folder.parent.name.upper(): (data["timesteps"], data["successes"])})
+        name = self.run_folder.parent.name.upper()
+        curves = {f"{name}, single block": read_evaluations(self.run_folder)}
+        for track, label in (("chain", "chained episodes, blocks placed"), ("tower", "whole builds, blocks placed")):
+            steps, _ = read_evaluations(self.run_folder, track)
+            if steps:
+                curves[f"{name}, {label}"] = (steps, read_block_outcomes(self.run_folder, track))
+        title = f"{self.config.env_id}, periodic evaluation" if len(curves) > 1 else None
+        fig = plot_learning_curve({k: (np.asarray(t), np.asarray(s)) for k, (t, s) in curves.items()},
+                                  **({"title": title} if title else {}))
         atomic_write(self.run_folder / "learning_curve.png", lambda tmp: fig.savefig(tmp, dpi=100))
 
     def compare(self) -> None:

@@ -25,7 +25,7 @@ torch.set_num_threads(1)
 import jenga_gym  # noqa: E402,F401
 from agents.evaluate import evaluate  # noqa: E402
 from agents.policies import load_model, load_policy  # noqa: E402
-from agents.runs import next_run_folder, read_evaluations, write_evaluations  # noqa: E402
+from agents.runs import next_run_folder, read_block_outcomes, read_evaluations, write_evaluations  # noqa: E402
 from agents.training import (  # noqa: E402
     DEFAULTS,
     OFF_POLICY,
@@ -555,3 +555,64 @@ def test_exported_model_acts_like_the_trained_one(algo, trained, tmp_path, capsy
     with pytest.raises(SystemExit) as exc:
         export([str(tmp_path / "missing.zip"), str(tmp_path / "x.zip")])
     assert exc.value.code == 2 and "does not exist" in capsys.readouterr().err
+
+
+# -- chained periodic evaluation -------------------------------------------------------------------
+class _ExpertModel:
+    """The scripted expert dressed as an SB3 model for the evaluation callback."""
+
+    def __init__(self, env):
+        from stable_baselines3.common.logger import configure
+
+        from agents.scripted import ScriptedExpert
+
+        self.expert = ScriptedExpert.for_env(env)
+        self.logger = configure(None, [])
+        self.saved: list[str] = []
+
+    def predict(self, obs, deterministic=True):
+        return self.expert.predict(obs)
+
+    def save(self, path, *args, **kwargs):
+        self.saved.append(str(path))
+        Path(path).write_bytes(b"model")
+
+
+def test_chained_evaluation_tracks_and_selects_on_chaining(tmp_path, monkeypatch, capsys):
+    import agents.callbacks as callbacks
+
+    # A short "whole build" (the top layer) keeps the test fast; the real one is TOWER_KWARGS.
+    monkeypatch.setattr(callbacks, "TOWER_KWARGS", {"blocks_per_episode": 3, "start_layers": 17, "start_held": 0.0})
+    monkeypatch.setattr(callbacks, "save_model", lambda model, path, with_buffer=True: model.save(path))
+    chain = callbacks.ChainEval(episodes=1, env_kwargs={"blocks_per_episode": 2, "start_layers": 16}, tower_every=2)
+    evaluator = callbacks.SuccessEval(tmp_path, ENV, {"start_layers": 17}, 100, 2, seed=0, chain=chain)
+    model = _ExpertModel(evaluator.env)
+    evaluator.model = model
+    try:
+        for steps in (0, 100, 200):
+            evaluator.num_timesteps = steps
+            assert evaluator.evaluate() == 1.0  # the expert places both chained blocks
+    finally:
+        evaluator.close()
+    out = capsys.readouterr().out
+    assert "chained: 100% of blocks placed over 1 episodes" in out and "whole build: 3/3 placed" in out
+    assert read_evaluations(tmp_path) == ([0, 100, 200], [[1.0, 1.0]] * 3)
+    assert read_evaluations(tmp_path, "chain") == ([0, 100, 200], [[1.0]] * 3)
+    assert read_block_outcomes(tmp_path, "chain") == [[1.0, 1.0]] * 3
+    assert read_evaluations(tmp_path, "tower") == ([0, 200], [[1.0]] * 2)  # every second evaluation
+    assert len(model.saved) == 3  # ties go to the later model
+    # A resumed run's evaluator reads the tracks back and keeps the best score.
+    again = callbacks.SuccessEval(tmp_path, ENV, {"start_layers": 17}, 100, 2, seed=0, chain=chain)
+    try:
+        assert again.best == 1.0 and again.tracks["tower"][0] == [0, 200]
+    finally:
+        again.close()
+
+
+def test_chain_eval_entry_is_checked_before_a_run_folder(tmp_path, capsys):
+    hp = _tiny_hyperparams("sac")
+    hp["chain_eval"] = {"episodes": 1, "every": 3}
+    with pytest.raises(SystemExit) as exc:
+        train_from_argv(_args("sac", tmp_path, _write_yaml(tmp_path / "bad.yml", hp), 60))
+    assert exc.value.code == 2 and "chain_eval has unknown keys ['every']" in capsys.readouterr().err
+    assert not (tmp_path / "sac").exists() or not list((tmp_path / "sac").iterdir())
