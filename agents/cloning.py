@@ -22,6 +22,10 @@ import warnings
 from typing import Any
 
 import numpy as np
+import torch as th
+import torch.nn.functional as F
+from stable_baselines3.common.buffers import DictReplayBuffer
+from stable_baselines3.her.her_replay_buffer import HerReplayBuffer
 
 from agents.dataset import as_episodes, to_transitions
 
@@ -40,9 +44,6 @@ def fill_replay_buffer(model, demos, root: str | os.PathLike | None = None) -> i
     :param demos: episodes from :func:`agents.dataset.load_demos`, or a dataset's path or id
     :return: transitions added
     """
-    from stable_baselines3.common.buffers import DictReplayBuffer
-    from stable_baselines3.her.her_replay_buffer import HerReplayBuffer
-
     buffer = getattr(model, "replay_buffer", None)
     if not isinstance(buffer, DictReplayBuffer):
         raise TypeError(f"the model needs a DictReplayBuffer or HerReplayBuffer, it has {type(buffer).__name__}")
@@ -156,9 +157,6 @@ class BehaviourCloning:
 
     def loss(self, idx: np.ndarray):
         """(total loss, action MSE) on the pairs ``idx``, as torch scalars with gradients."""
-        import torch as th
-        import torch.nn.functional as F
-
         obs_t, _ = self.policy.obs_to_tensor({k: v[idx] for k, v in self.observations.items()})
         target = th.as_tensor(self.targets[idx], device=self.policy.device)
         if not self.stochastic:
@@ -189,8 +187,6 @@ def clone_actions(model, observations: dict[str, np.ndarray], actions: np.ndarra
 
     :return: mean action MSE of each epoch
     """
-    import torch as th
-
     cloning = BehaviourCloning(model, observations, actions, exploration_std)
     optimizer = th.optim.Adam(cloning.actor.parameters(), lr=learning_rate)
     rng = np.random.default_rng(seed)

@@ -49,7 +49,9 @@ from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
+import minari
 import numpy as np
+from minari.storage import get_dataset_path
 
 __all__ = ["INFO_KEYS", "is_dataset_id", "check_destination", "write_dataset", "open_dataset", "load_demos",
            "as_episodes", "to_transitions"]
@@ -118,8 +120,6 @@ def check_destination(path_or_id: str | os.PathLike, root: str | os.PathLike | N
     :raise FileExistsError: something is there and ``overwrite`` is False, or it is a folder that
         is not a demonstration dataset (never overwritten)
     """
-    from minari.storage import get_dataset_path
-
     if is_dataset_id(path_or_id):
         with _minari_root(root):
             taken = get_dataset_path(str(path_or_id)).exists()
@@ -142,8 +142,6 @@ def write_dataset(path_or_id: str | os.PathLike, root: str | os.PathLike | None,
     :param metadata: further ``minari.create_dataset_from_buffers`` arguments (``algorithm_name``, ...)
     :return: (dataset folder, dataset id)
     """
-    import minari
-    from minari.storage import get_dataset_path
 
     def create(dataset_id: str):
         with warnings.catch_warnings():  # Minari warns about each metadata field left empty
@@ -182,7 +180,6 @@ def write_dataset(path_or_id: str | os.PathLike, root: str | os.PathLike | None,
 # -- reading -------------------------------------------------------------------------------------
 def open_dataset(path_or_id: str | os.PathLike, root: str | os.PathLike | None = None):
     """The ``minari.MinariDataset`` at a folder path (or its ``data/``) or of a dataset id."""
-    import minari
 
     if is_dataset_id(path_or_id):
         with _minari_root(root):

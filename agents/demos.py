@@ -2,7 +2,9 @@
 
 ``python -m agents.demos --episodes 200 --output out/demos`` records 200 successful episodes of
 :class:`agents.scripted.ScriptedExpert` and prints what it wrote; ``--noise S --suction-flip P
---all`` records DART demonstrations instead. This module is only the command line:
+--all`` records DART demonstrations instead; ``--ray-address local`` (or a cluster's address) runs the
+attempts as Ray tasks and writes the same dataset (:mod:`agents.recording`). This module is only the
+command line:
 :mod:`agents.recording` records (seeding, kept episodes, DART noise), :mod:`agents.dataset`
 describes the dataset's layout and reads it, and :mod:`agents.cloning` seeds a replay buffer and
 clones an actor with it.
@@ -14,6 +16,7 @@ import argparse
 import sys
 
 from agents.cli import EnvKwargsAction
+from agents.distributed import RayConnectionError, TaskError, add_ray_argument
 from agents.recording import DEFAULT_OUTPUT, Recording, record_demos
 
 __all__ = ["build_parser", "main"]
@@ -38,6 +41,7 @@ def build_parser() -> argparse.ArgumentParser:
                         help="DART: probability per step of inverting the executed suction command (default 0)")
     parser.add_argument("--max-attempts", type=int, help="episodes to try at most (default max(2 N, N + 20))")
     parser.add_argument("--overwrite", action="store_true", help="replace an existing dataset")
+    add_ray_argument(parser, "the attempts")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     return parser
 
@@ -54,8 +58,10 @@ def record_from_argv(argv: list[str] | None = None) -> Recording:
         rec = record_demos(args.episodes, args.env_kwargs, args.seed, args.action_mode, only_success=not args.all,
                            path_or_id=args.output, progress=not args.no_progress, root=args.root,
                            max_attempts=args.max_attempts, overwrite=args.overwrite, noise=args.noise,
-                           suction_flip=args.suction_flip)
-    except (ValueError, FileExistsError, RuntimeError) as exc:
+                           suction_flip=args.suction_flip, ray_address=args.ray_address)
+    except TaskError as exc:  # an attempt raised on Ray: nothing was written
+        parser.exit(1, f"error: {exc}\n")
+    except (ValueError, FileExistsError, RuntimeError, RayConnectionError) as exc:
         parser.exit(2, f"error: {exc}\n")
     kept = "successful episodes" if not args.all else "episodes"
     print(f"wrote {rec.episodes} {kept} ({rec.transitions} transitions) to {rec.path} (dataset id {rec.dataset_id})")

@@ -4,6 +4,12 @@
 prints one table and writes ``results.json``, ``results.md`` and ``success.png`` to the folder.
 Episode ``i`` uses seed ``--seed + i``; with ``start_layers`` "random" (the default) episode ``i``
 starts on layer ``i mod (max + 1)``, so every layer is covered evenly whatever the count.
+
+The episodes run one after another, in ``--n-envs`` worker processes of this machine, or as Ray tasks of
+one CPU each with ``--ray-address`` (:mod:`agents.distributed`: ``local`` for this machine's cores, ``auto``
+or ``HOST:PORT`` for a cluster). Each way gives the same episodes, so the same table; only the wall times
+differ. A worker (process or Ray worker) keeps its environment and policy from one episode to the next.
+On a cluster, a model file must be at the same path on every machine (a shared filesystem).
 """
 
 from __future__ import annotations
@@ -22,6 +28,7 @@ import gymnasium as gym
 import numpy as np
 
 from agents.cli import EnvKwargsAction, atomic_write
+from agents.distributed import RayConnectionError, TaskError, add_ray_argument
 from agents.policies import ALGOS, RandomPolicy, load_policy
 from agents.rollout import EpisodeResult, episode_options, run_episode
 from agents.video import make_video_env, record_video
@@ -35,14 +42,23 @@ __all__ = ["EpisodeResult", "run_episode", "evaluate", "summarize", "write_outpu
 _WORKER: dict = {}
 
 
+def _policy_source(spec: str) -> str:
+    """Where a worker loads ``spec`` from: a model's absolute path (a Ray worker's working directory need not be
+    this process's), ``scripted`` and ``random`` as they are."""
+    return spec if spec in ("scripted", "random") else str(Path(spec).resolve())
+
+
 def _worker_episode(task: tuple) -> EpisodeResult:
-    spec, algo, env_id, env_kwargs, seed, index = task
-    key = (spec, algo, env_id, json.dumps(env_kwargs, sort_keys=True))
+    """One episode: ``(name, source, algo, env_id, env_kwargs, seed, index)``; the environment and policy of
+    the previous episode in this process are reused when they are the same."""
+    spec, source, algo, env_id, env_kwargs, seed, index = task
+    key = (source, algo, env_id, json.dumps(env_kwargs, sort_keys=True))
     if _WORKER.get("key") != key:
         if "env" in _WORKER:
             _WORKER["env"].close()
+        _WORKER.clear()
         env = gym.make(env_id, **env_kwargs)
-        _WORKER.update(key=key, env=env, policy=load_policy(spec, env, algo, seed=seed))
+        _WORKER.update(key=key, env=env, policy=load_policy(source, env, algo, seed=seed))
     env, policy = _WORKER["env"], _WORKER["policy"]
     if isinstance(policy, RandomPolicy):
         policy.seed(seed)
@@ -50,24 +66,39 @@ def _worker_episode(task: tuple) -> EpisodeResult:
 
 
 def evaluate(policies: list[str], env_kwargs: dict | None = None, episodes: int = 100, seed: int = 0,
-             n_envs: int = 1, algo: str | None = None, env_id: str = ENV_ID,
-             progress: bool = True) -> dict[str, list[EpisodeResult]]:
+             n_envs: int = 1, algo: str | None = None, env_id: str = ENV_ID, progress: bool = True,
+             ray_address: str | None = None) -> dict[str, list[EpisodeResult]]:
     """Evaluate each policy on the same ``episodes`` seeds.
 
     :param policies: ``"scripted"``, ``"random"`` or paths of saved SB3 models
     :param env_kwargs: keyword arguments of the environment
     :param n_envs: worker processes (episodes are independent, so they run in parallel)
-    :return: the episode results of each policy
+    :param ray_address: run the episodes as Ray tasks of one CPU each there (an
+        :func:`agents.distributed.check_ray_address` value; ``n_envs`` must then be 1); a task whose worker
+        dies is run again, and the episodes already finished are kept
+    :return: the episode results of each policy, in seed order (the same whichever way they ran)
+    :raise agents.distributed.TaskError: with ``ray_address``, when an episode raised (after the others ran)
+    :raise agents.distributed.RayConnectionError: no Ray runtime could be started or joined at ``ray_address``
     """
     env_kwargs = dict(env_kwargs or {})
     if episodes < 1:
         raise ValueError(f"episodes must be >= 1, got {episodes}")
     if n_envs < 1:
         raise ValueError(f"n_envs must be >= 1, got {n_envs}")
+    if ray_address is not None and n_envs != 1:
+        raise ValueError(f"n_envs ({n_envs}) and ray_address ({ray_address!r}) are exclusive: Ray gives each "
+                         f"episode its own CPU")
     _check_policies(policies, env_id, env_kwargs, algo)
-    tasks = [(spec, algo, env_id, env_kwargs, seed + i, i) for spec in policies for i in range(episodes)]
-    bar = _progress(len(tasks), progress)
+    tasks = [(spec, _policy_source(spec), algo, env_id, env_kwargs, seed + i, i)
+             for spec in policies for i in range(episodes)]
     results: dict[str, list[EpisodeResult]] = {spec: [] for spec in policies}
+    if ray_address is not None:
+        from agents.distributed import ray_map
+
+        for r in ray_map(_worker_episode, tasks, ray_address, desc="episodes", progress=progress):
+            results[r.policy].append(r)
+        return results
+    bar = _progress(len(tasks), progress)
     if n_envs == 1:
         for task in tasks:
             r = _worker_episode(task)
@@ -232,7 +263,8 @@ def build_parser() -> argparse.ArgumentParser:
                         help="environment arguments, e.g. blocks_per_episode:54 start_layers:0 action_mode:joint")
     parser.add_argument("--episodes", type=int, default=100, help="episodes per policy (default 100)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the first episode (default 0)")
-    parser.add_argument("--n-envs", type=int, default=1, help="parallel worker processes (default 1)")
+    parser.add_argument("--n-envs", type=int, help="parallel worker processes on this machine (default 1)")
+    add_ray_argument(parser, "the episodes")
     parser.add_argument("--output", help="folder for results.json, results.md and success.png")
     parser.add_argument("--video", help="also render the first episode of the first policy to this .gif/.mp4")
     parser.add_argument("--frame-every", type=int,
@@ -247,21 +279,29 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.episodes < 1:
         parser.error(f"--episodes must be >= 1, got {args.episodes}")
-    if args.n_envs < 1:
+    if args.n_envs is not None and args.n_envs < 1:
         parser.error(f"--n-envs must be >= 1, got {args.n_envs}")
+    if args.n_envs is not None and args.ray_address is not None:
+        parser.error(f"--n-envs and --ray-address are mutually exclusive: --n-envs {args.n_envs} runs the episodes "
+                     f"in {args.n_envs} processes here, --ray-address {args.ray_address} as Ray tasks of one CPU "
+                     f"each (local:N for N CPUs of this machine); give one of them")
     if args.video and Path(args.video).suffix.lower() not in (".gif", ".mp4"):
         parser.error(f"--video must end in .gif or .mp4, got {args.video!r}")
     if args.frame_every is not None and args.frame_every < 1:
         parser.error(f"--frame-every must be >= 1, got {args.frame_every}")
     start = time.perf_counter()
     try:
-        results = evaluate(args.policy, args.env_kwargs, args.episodes, args.seed, args.n_envs, args.algo,
-                           args.env, progress=not args.no_progress)
-    except (ValueError, FileNotFoundError) as exc:
+        results = evaluate(args.policy, args.env_kwargs, args.episodes, args.seed, args.n_envs or 1, args.algo,
+                           args.env, progress=not args.no_progress, ray_address=args.ray_address)
+    except (ValueError, FileNotFoundError, RayConnectionError) as exc:
         parser.exit(2, f"error: {exc}\n")
+    except TaskError as exc:
+        parser.exit(1, f"error: {exc}\n")
     summary = summarize(results)
     settings = {"env": args.env, "env_kwargs": args.env_kwargs, "episodes": args.episodes, "seed": args.seed,
                 "wall_seconds": round(time.perf_counter() - start, 1)}
+    if args.ray_address is not None:  # how it ran; without the flag the settings are as they always were
+        settings["ray_address"] = args.ray_address
     kwargs = " ".join(f"{k}:{v}" for k, v in args.env_kwargs.items())
     print_table(summary, title=f"{args.env} {kwargs}".strip() + f": {args.episodes} episodes per policy, seeds "
                                f"{args.seed}..{args.seed + args.episodes - 1}")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import copy
 import json
 import sys
@@ -11,12 +12,14 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 
+from agents.cli import atomic_write
 from agents.scripted import ScriptedExpert
 
 __all__ = ["ALGOS", "RandomPolicy", "load_policy", "algo_of_model", "load_model", "export_model", "main"]
 
 
 def _algos() -> dict:
+    # SB3 and torch load only when a model is: the scripted and random policies need neither.
     from sb3_contrib import TQC
     from stable_baselines3 import DDPG, PPO, SAC, TD3
 
@@ -138,8 +141,6 @@ def export_model(source: str | Path, destination: str | Path, algo: str | None =
 
     :return: the written path
     """
-    from agents.cli import atomic_write
-
     model = load_model(source, algo)
     for optimizer in [getattr(model.policy, "optimizer", None),
                       getattr(getattr(model, "actor", None), "optimizer", None),
@@ -155,8 +156,6 @@ def export_model(source: str | Path, destination: str | Path, algo: str | None =
 
 def main(argv: list[str] | None = None) -> int:
     """``python -m agents.policies SOURCE.zip DESTINATION.zip``: :func:`export_model`."""
-    import argparse
-
     parser = argparse.ArgumentParser(
         prog="python -m agents.policies",
         description="Export a trained SB3 model without its optimiser state (for models/).")

@@ -17,14 +17,25 @@ label (``infos/expert_action``). The states then cover the expert's recoveries f
 errors a cloned policy makes, which plain demonstrations never show: cloning noisy demonstrations
 took the single-block success from 0–40% to over 90% (README, "What mattered"). Keep failed noisy
 episodes too (``only_success=False``, ``--all``): their states are labelled all the same.
+
+**On Ray** (``ray_address``, ``--ray-address``; :mod:`agents.distributed`) the attempts are Ray tasks of one
+CPU each, mapped in batches: as many attempts as episodes are still missing (more when some have failed, by
+the success rate so far), until N are kept. The kept episodes are the first N in attempt order and the
+attempts counted end at the N-th kept one, so the dataset is the serial recording's, array for array; a
+batch's later attempts are dropped. Each Ray worker keeps its environment and expert across its attempts.
+A ``policy`` given is sent to every attempt as it is: one that keeps state from episode to episode starts
+each attempt afresh there.
 """
 
 from __future__ import annotations
 
+import json
+import math
 import os
 import sys
 import warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -142,11 +153,82 @@ class _Recorder(gym.Wrapper):
         )
 
 
+def _attempt(env: _Recorder, acting, noisy: NoisyPolicy | None, env_kwargs: dict, seed: int, index: int):
+    """Attempt ``index`` of a recording: seed ``seed + index``, the evaluation's reset options of episode
+    ``index``, a fresh noise stream. :return: (its :class:`agents.rollout.EpisodeResult`, its reset options)"""
+    options = episode_options(env, env_kwargs, index)
+    if noisy is not None:
+        noisy.seed(seed + index)
+    return run_episode(acting, env, seed + index, options), options
+
+
+@dataclass(frozen=True)
+class _AttemptSpec:
+    """What every attempt of one recording shares, sent with each of its Ray tasks."""
+
+    env_id: str
+    env_kwargs: dict[str, Any]
+    seed: int
+    only_success: bool
+    noise: float
+    suction_flip: float
+    policy: Any = None  # None: the scripted expert, made once per worker
+
+
+_WORKER: dict = {}  # a Ray worker's environment and expert, reused across its attempts
+
+
+def _record_attempt(task: tuple[_AttemptSpec, int]) -> tuple[bool, Any]:
+    """One attempt as a Ray task. :return: (success, its ``EpisodeBuffer`` without an id, or None when it
+    is not kept)"""
+    from agents.scripted import ScriptedExpert
+
+    spec, index = task
+    key = (spec.env_id, json.dumps(spec.env_kwargs, sort_keys=True, default=repr))
+    if _WORKER.get("key") != key:
+        if "env" in _WORKER:
+            _WORKER["env"].close()
+        _WORKER.clear()
+        base = gym.make(spec.env_id, **spec.env_kwargs)
+        _WORKER.update(key=key, env=_Recorder(base), expert=ScriptedExpert.for_env(base))
+    env = _WORKER["env"]
+    policy = spec.policy if spec.policy is not None else _WORKER["expert"]
+    noisy = NoisyPolicy(policy, spec.noise, spec.suction_flip) if spec.noise or spec.suction_flip else None
+    env.labels = noisy
+    result, options = _attempt(env, noisy or policy, noisy, spec.env_kwargs, spec.seed, index)
+    keep = result.success or not spec.only_success
+    return bool(result.success), env.buffer(None, result.seed, options) if keep else None
+
+
+def _record_on_ray(spec: _AttemptSpec, n_episodes: int, attempts_cap: int, address: str, progress: bool):
+    """The attempts as Ray tasks, in batches (module docstring). :return: (buffers, seeds, attempts, successes)"""
+    from agents.distributed import ray_map, ray_runtime
+
+    buffers, seeds, attempts, successes = [], [], 0, 0
+    with ray_runtime(address):  # one runtime for every batch
+        while len(buffers) < n_episodes and attempts < attempts_cap:
+            missing = n_episodes - len(buffers)
+            rate = successes / attempts if attempts else 1.0
+            batch = min(attempts_cap - attempts, max(missing, math.ceil(missing / max(rate, 0.1))))
+            first = attempts
+            outcomes = ray_map(_record_attempt, [(spec, i) for i in range(first, first + batch)], address,
+                               desc=f"demo attempts {first}..{first + batch - 1}", progress=progress)
+            for index, (success, buffer) in enumerate(outcomes, start=first):
+                if len(buffers) == n_episodes:  # the serial recording would have stopped here
+                    break
+                attempts += 1
+                successes += success
+                if buffer is not None:
+                    buffers.append(replace(buffer, id=len(buffers)))
+                    seeds.append(spec.seed + index)
+    return buffers, seeds, attempts, successes
+
+
 def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0, action_mode: str | None = None,
                  only_success: bool = True, path_or_id: str | os.PathLike = DEFAULT_OUTPUT, progress: bool = True, *,
                  root: str | os.PathLike | None = None, max_attempts: int | None = None, overwrite: bool = False,
                  policy=None, env_id: str = "JengaTower-v0", noise: float = 0.0,
-                 suction_flip: float = 0.0) -> Recording:
+                 suction_flip: float = 0.0, ray_address: str | None = None) -> Recording:
     """Record ``n_episodes`` episodes of the scripted expert (or ``policy``) as a Minari dataset.
 
     :param env_kwargs: keyword arguments of the environment (as ``--env-kwargs``)
@@ -168,7 +250,10 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
     :param noise: DART noise (module docstring): the largest per-episode standard deviation of the
         Gaussian noise added to the executed motion components; 0 records the policy as it acts
     :param suction_flip: with ``noise``, the probability per step of inverting the suction command
+    :param ray_address: run the attempts as Ray tasks there (an :func:`agents.distributed.check_ray_address`
+        value; module docstring); the same dataset as without
     :return: what was written
+    :raise agents.distributed.TaskError: with ``ray_address``, an attempt raised (nothing is written)
     """
     from tqdm import tqdm
 
@@ -186,8 +271,13 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
     attempts_cap = n_episodes if not only_success else (max_attempts or max(2 * n_episodes, n_episodes + 20))
     if attempts_cap < n_episodes:
         raise ValueError(f"max_attempts ({max_attempts}) must be >= n_episodes ({n_episodes})")
+    if ray_address is not None:
+        from agents.distributed import check_ray_address
+
+        ray_address = check_ray_address(ray_address)
     check_destination(path_or_id, root, overwrite)
 
+    given = policy
     base = gym.make(env_id, **env_kwargs)
     policy = policy if policy is not None else ScriptedExpert.for_env(base)
     try:
@@ -196,24 +286,30 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
         base.close()
         raise
     env = _Recorder(base, noisy)
-    acting = noisy or policy
-    buffers, seeds, attempts, successes = [], [], 0, 0
-    bar = tqdm(total=n_episodes, desc="demos", unit="ep", disable=not progress, file=sys.stderr)
     try:
-        while len(buffers) < n_episodes and attempts < attempts_cap:
-            options = episode_options(env, env_kwargs, attempts)
-            if noisy is not None:
-                noisy.seed(seed + attempts)
-            result = run_episode(acting, env, seed + attempts, options)
-            attempts += 1
-            successes += result.success
-            if result.success or not only_success:
-                buffers.append(env.buffer(len(buffers), result.seed, options))
-                seeds.append(result.seed)
-            bar.set_postfix(attempts=attempts, success=f"{successes / attempts:.0%}", refresh=False)
-            bar.update(len(buffers) - bar.n)
-    finally:
-        bar.close()
+        if ray_address is not None:
+            spec = _AttemptSpec(env_id=env_id, env_kwargs=env_kwargs, seed=seed, only_success=only_success,
+                                noise=noise, suction_flip=suction_flip, policy=given)
+            buffers, seeds, attempts, successes = _record_on_ray(spec, n_episodes, attempts_cap, ray_address,
+                                                                 progress)
+        else:
+            buffers, seeds, attempts, successes = [], [], 0, 0
+            bar = tqdm(total=n_episodes, desc="demos", unit="ep", disable=not progress, file=sys.stderr)
+            try:
+                while len(buffers) < n_episodes and attempts < attempts_cap:
+                    result, options = _attempt(env, noisy or policy, noisy, env_kwargs, seed, attempts)
+                    attempts += 1
+                    successes += result.success
+                    if result.success or not only_success:
+                        buffers.append(env.buffer(len(buffers), result.seed, options))
+                        seeds.append(result.seed)
+                    bar.set_postfix(attempts=attempts, success=f"{successes / attempts:.0%}", refresh=False)
+                    bar.update(len(buffers) - bar.n)
+            finally:
+                bar.close()
+    except BaseException:
+        env.close()
+        raise
     try:
         if not buffers:
             raise RuntimeError(f"no successful episode in {attempts} attempts: nothing written")

@@ -21,7 +21,8 @@ give another ``-f``. Ctrl-C stops every run cleanly (``train.py`` saves on SIGTE
 
 **Demonstrations** a configuration records on first use (the YAML's ``demos:`` entry) are recorded once,
 before the runs start, with the same settings ``train.py`` would use (``python -m agents.demos``), and shared
-by every seed and algorithm that names the same dataset.
+by every seed and algorithm that names the same dataset. With ``--ray-address`` the recording gets it too:
+its attempts are Ray tasks (:mod:`agents.recording`), before the runs take the CPUs.
 
 **Summary** (:func:`summarize_sweep`, also alone: ``python -m agents.sweep --summarize-only -f DIR``):
 ``DIR/sweep_summary.{json,md,png}``. Per seed: the closing comparison's per-block success (and the whole
@@ -46,10 +47,10 @@ import signal
 import subprocess
 import sys
 import time
-from collections.abc import Iterator, Sequence
-from contextlib import contextmanager
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass, replace
 from datetime import datetime, timezone
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -58,16 +59,16 @@ import yaml
 
 from agents.cli import atomic_write
 from agents.distributed import TaskError, add_ray_argument, ray_map
+from jenga_gym.stats import DEFAULT_REPS, seed_curve_band, seed_interval_estimates
 
 __all__ = ["RunSpec", "DemoJob", "run_id", "run_folder", "run_state", "plan_sweep", "train_one", "record_demos_job",
-           "collect_runs", "curve_band", "summarize_sweep", "build_parser", "main"]
+           "collect_runs", "summarize_sweep", "build_parser", "main"]
 
 REPO = Path(__file__).resolve().parent.parent
 SUMMARY = "sweep_summary"
 SWEEP_TIMING = "sweep_timing.yml"
 LOGS = "sweep_logs"
 RUN_ID_FLAG = "--run-id"
-DEFAULT_REPS = 2000
 # train.py flags the sweep sets for every run; given among the pass-through flags they would contradict it.
 _OWN_TRAIN_FLAGS = ("--seed", "--algo", "--env", "-f", "--log-folder", "--resume", RUN_ID_FLAG, "--no-progress")
 # What makes two runs the same experiment; the step target may grow (a rerun with a larger -n continues).
@@ -303,7 +304,8 @@ class DemoJob:
     cwd: str
     used_by: tuple[str, ...]
 
-    def command(self) -> list[str]:
+    def command(self, ray_address: str | None = None) -> list[str]:
+        """``python -m agents.demos`` recording it, its attempts as Ray tasks at ``ray_address`` if given."""
         # The same recording as train.py's: every episode kept (--all), DART settings of the entry.
         cmd = [sys.executable, "-m", "agents.demos", "--episodes", str(self.episodes), "--all", "--output", self.path,
                "--no-progress"]
@@ -312,20 +314,28 @@ class DemoJob:
                 cmd += [flag, str(self.settings[key])]
         if self.env_kwargs:
             cmd += ["--env-kwargs", *(f"{k}:{json.dumps(v)}" for k, v in self.env_kwargs.items())]
+        if ray_address is not None:
+            cmd += ["--ray-address", ray_address]
         return cmd
 
 
-def record_demos_job(job: DemoJob) -> dict[str, Any]:
-    """Record one dataset (a Ray task). :raise RuntimeError: the recording failed (its output in the message)"""
+def record_demos_job(job: DemoJob, ray_address: str | None = None) -> dict[str, Any]:
+    """Record one dataset with ``python -m agents.demos`` (its attempts on Ray at ``ray_address`` if given).
+
+    :return: ``path``, ``action`` (``present``: nothing to do, or ``recorded``), ``wall_seconds``, and for a
+        recording its ``command`` and the end of its ``output``
+    :raise RuntimeError: the recording failed (its output in the message)
+    """
     if Path(job.cwd, job.path).exists():
         return {"path": job.path, "action": "present", "wall_seconds": 0.0}
     start = time.perf_counter()
-    done = subprocess.run(job.command(), cwd=job.cwd, capture_output=True, text=True, stdin=subprocess.DEVNULL)
+    command = job.command(ray_address)
+    done = subprocess.run(command, cwd=job.cwd, capture_output=True, text=True, stdin=subprocess.DEVNULL)
     if done.returncode != 0:
         raise RuntimeError(f"recording the demonstrations {job.path!r} failed (exit {done.returncode}): "
                            f"{(done.stderr or done.stdout)[-2000:]}")
     return {"path": job.path, "action": "recorded", "wall_seconds": round(time.perf_counter() - start, 1),
-            "output": done.stdout.strip()[-500:]}
+            "command": command, "output": done.stdout.strip()[-500:]}
 
 
 # -- planning --------------------------------------------------------------------------------------
@@ -338,10 +348,6 @@ def _train_parser() -> argparse.ArgumentParser:
     from agents.training import build_parser  # the training stack (torch, SB3) is only needed from here on
 
     return build_parser()
-
-
-def _supports_run_id(parser: argparse.ArgumentParser) -> bool:
-    return any(RUN_ID_FLAG in action.option_strings for action in parser._actions)
 
 
 def _is_own_flag(arg: str) -> bool:
@@ -416,9 +422,6 @@ def plan_sweep(algos: Sequence[str], seeds: Sequence[int], log_folder: str | Pat
             _check_same_experiment(spec, {**expected, "seed": seed})
             runs.append(spec)
     if command is None:
-        if not _supports_run_id(parser):
-            raise SweepError(f"train.py has no {RUN_ID_FLAG} flag yet: the sweep needs it to put seed S in "
-                             f"<env>_<S+1>")
         runs = [replace(spec, command=tuple(default_train_command())) for spec in runs]
     return runs, list(demos.values())
 
@@ -459,6 +462,7 @@ def run_sweep(runs: list[RunSpec], demo_jobs: list[DemoJob], address: str | None
     ``address`` is given.
 
     :return: one result of :func:`train_one` per run (a run whose task failed: ``action`` "failed")
+    :raise TaskError: a recording failed (no run started)
     """
     from agents.distributed import ray_runtime
 
@@ -467,11 +471,16 @@ def run_sweep(runs: list[RunSpec], demo_jobs: list[DemoJob], address: str | None
         print(f"{result['algo']} seed {result['seed']}: {result['action']}, {result['wall_seconds']:.0f} s, "
               f"{result['state']} - {verdict}", file=sys.stderr, flush=True)
 
+    if demo_jobs:
+        where = "" if address is None else f", the attempts on Ray ({address})"
+        print(f"recording {len(demo_jobs)} demonstration dataset(s) first{where}: "
+              f"{', '.join(j.path for j in demo_jobs)}", file=sys.stderr, flush=True)
+        # One after another from here: each recording spreads its own attempts over the Ray runtime (a local one
+        # of its own, started before the runs' runtime, so the two never hold this machine's CPUs at once).
+        ray_map(partial(record_demos_job, ray_address=address), demo_jobs, None, desc="demonstrations",
+                progress=progress)
+
     def go() -> list[dict]:
-        if demo_jobs:
-            print(f"recording {len(demo_jobs)} demonstration dataset(s) first: "
-                  f"{', '.join(j.path for j in demo_jobs)}", file=sys.stderr, flush=True)
-            ray_map(record_demos_job, demo_jobs, address, desc="demonstrations", progress=progress)
         try:
             # cancel_grace: on Ctrl-C, time for train.py to save a model and a replay buffer of 200+ MB.
             return ray_map(train_one, runs, address, desc="runs", num_cpus=lambda spec: spec.num_cpus,
@@ -549,77 +558,6 @@ def collect_runs(log_folder: str | Path) -> list[dict[str, Any]]:
     return records
 
 
-@contextmanager
-def _seeded_global_rng(seed: int) -> Iterator[None]:
-    """numpy's global generator seeded for the block, its state put back after: rliable's bootstrap draws its
-    resamples from ``np.random`` and ignores its ``random_state`` argument (rliable 1.2)."""
-    state = np.random.get_state()
-    np.random.seed(seed)
-    try:
-        yield
-    finally:
-        np.random.set_state(state)
-
-
-def _rliable():
-    """rliable's ``library`` and ``metrics`` modules, or an ImportError that says what to install."""
-    try:
-        from rliable import library, metrics
-    except Exception as exc:  # arch 7 (rliable's bootstrap) fails at import under pandas 3 with a TypeError
-        raise ImportError(f"the sweep summary needs rliable, which failed to import ({type(exc).__name__}: {exc}); "
-                          f"rliable 1.2 needs arch < 8, which needs pandas < 3: pip install 'pandas<3'") from exc
-    return library, metrics
-
-
-def _interval_estimates(values: Sequence[float], reps: int, seed: int) -> dict[str, Any]:
-    """IQM and mean of per-seed scores with 95% stratified-bootstrap CIs (rliable, one task)."""
-    library, metrics = _rliable()
-
-    scores = np.asarray(values, dtype=float).reshape(-1, 1)  # (seeds, tasks)
-    with _seeded_global_rng(seed):
-        point, ci = library.get_interval_estimates(
-            {"x": scores}, lambda x: np.array([metrics.aggregate_iqm(x), metrics.aggregate_mean(x)]), reps=reps)
-    return {"n": len(values), "iqm": float(point["x"][0]), "iqm_ci95": [float(v) for v in ci["x"][:, 0]],
-            "mean": float(point["x"][1]), "mean_ci95": [float(v) for v in ci["x"][:, 1]]}
-
-
-def curve_band(curves: Sequence[tuple[Sequence[int], Sequence[float]]], reps: int = DEFAULT_REPS,
-               seed: int = 0) -> dict[str, list[float]]:
-    """The mean over seeds of learning curves and a 95% bootstrap CI of that mean at each step (rliable's
-    stratified bootstrap over seeds).
-
-    The curves are compared at the evaluation steps they all have; if they share none (different
-    ``--eval-freq``), each is interpolated linearly onto the union of their steps within the range they all
-    cover.
-
-    :param curves: per seed, (timesteps, success rate at each)
-    :return: ``timesteps``, ``mean``, ``ci95_low``, ``ci95_high``, ``seeds``
-    """
-    library, metrics = _rliable()
-
-    if not curves or any(len(steps) == 0 for steps, _ in curves):
-        raise ValueError("curve_band needs at least one curve, each with at least one point")
-    # step -> rate, sorted; a step evaluated twice (a resumed run) keeps its later value.
-    by_step = [dict(sorted({int(s): float(r) for s, r in zip(steps, rates, strict=True)}.items()))
-               for steps, rates in curves]
-    common = sorted(set.intersection(*(set(d) for d in by_step)))
-    if common:
-        grid = np.array(common)
-        rows = [np.array([d[s] for s in common]) for d in by_step]
-    else:
-        lo, hi = max(min(d) for d in by_step), min(max(d) for d in by_step)
-        if lo > hi:
-            raise ValueError("the curves cover no common range of steps")
-        grid = np.array(sorted(s for d in by_step for s in d if lo <= s <= hi))
-        grid = np.unique(grid)
-        rows = [np.interp(grid, list(d), list(d.values())) for d in by_step]
-    scores = np.stack(rows)[:, None, :]  # (seeds, 1 task, steps)
-    with _seeded_global_rng(seed):
-        point, ci = library.get_interval_estimates({"x": scores}, metrics.aggregate_mean, reps=reps)
-    return {"timesteps": grid.tolist(), "mean": point["x"].tolist(), "ci95_low": ci["x"][0].tolist(),
-            "ci95_high": ci["x"][1].tolist(), "seeds": len(curves)}
-
-
 _METRICS = (("closing_block_success", "closing comparison, per-block success"),
             ("closing_tower_success", "closing comparison, whole tower"),
             ("last_eval_success", "last periodic evaluation"))
@@ -661,14 +599,14 @@ def summarize_sweep(log_folder: str | Path, reps: int = DEFAULT_REPS, seed: int 
     aggregates, bands = {}, {}
     for label, members in groups.items():
         values = _metric_values(members)
-        aggregates[label] = {key: _interval_estimates(v, reps, seed) for key, v in values.items() if v}
+        aggregates[label] = {key: seed_interval_estimates(v, reps, seed) for key, v in values.items() if v}
         walls = [float(m["wall_seconds"]) for m in members if m["wall_seconds"] is not None]
         if walls:
             aggregates[label]["wall_seconds"] = {"n": len(walls), "mean": float(np.mean(walls)),
                                                  "min": min(walls), "max": max(walls)}
         curves = [m["curve"] for m in members if m["curve"]]
         if curves:
-            bands[label] = curve_band(curves, reps, seed)
+            bands[label] = seed_curve_band(curves, reps, seed)
     payload = {"log_folder": str(root), "reps": reps, "bootstrap_seed": seed,
                "interval": "95% percentile stratified bootstrap (rliable.library.get_interval_estimates) over seeds",
                "runs": [{k: v for k, v in r.items() if k != "curve"} for r in runs], "aggregates": aggregates,

@@ -21,17 +21,21 @@ buffer and exits cleanly; ``--resume RUN_DIR`` continues a run, step count and r
 from __future__ import annotations
 
 import argparse
+import importlib
 import signal
 import sys
 import time
 from dataclasses import dataclass
+from functools import partial
 from importlib import resources
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+import gymnasium as gym
 import numpy as np
 import yaml
 
+import jenga_gym  # noqa: F401  (registers JengaTower-v0, in subprocess workers too)
 from agents.cli import EnvKwargsAction, atomic_write
 from agents.policies import ALGOS, algo_class
 from agents.runs import (
@@ -260,6 +264,7 @@ class TrainConfig:
 # -- environment and model -----------------------------------------------------------------------
 def algo_kwargs(hp: dict[str, Any], n_actions: int) -> dict[str, Any]:
     """The YAML entry as keyword arguments of the algorithm, its names turned into SB3 objects."""
+    # SB3 (and torch) load only when a run starts, so --help and bad flags answer at once.
     from stable_baselines3 import HerReplayBuffer
     from stable_baselines3.common.noise import NormalActionNoise
 
@@ -278,8 +283,6 @@ def algo_kwargs(hp: dict[str, Any], n_actions: int) -> dict[str, Any]:
 
 def _import_object(dotted: str):
     """``"package.module.Name"`` as the object it names (a YAML file names classes as strings)."""
-    import importlib
-
     module, _, name = dotted.rpartition(".")
     try:
         return getattr(importlib.import_module(module), name)
@@ -288,19 +291,14 @@ def _import_object(dotted: str):
 
 
 def _make_registered(env_id: str, **env_kwargs):
-    """``gym.make`` after registering JengaTower-v0: subprocess workers start without it."""
-    import gymnasium as gym
-
-    import jenga_gym  # noqa: F401
-
+    """``gym.make`` after registering JengaTower-v0 (importing :mod:`jenga_gym` at the top does;
+    subprocess workers import this module)."""
     return gym.make(env_id, **env_kwargs)
 
 
 def make_env(env_id: str, env_kwargs: dict, n_envs: int, seed: int):
     """A vector environment of ``n_envs`` monitored copies (subprocesses when > 1)."""
-    from functools import partial
-
-    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.env_util import make_vec_env  # SB3: only when a run starts
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
     return make_vec_env(partial(_make_registered, env_id), n_envs=n_envs, seed=seed, env_kwargs=env_kwargs,
@@ -312,6 +310,7 @@ def _load_or_record_demos(spec: str | dict, env_kwargs: dict) -> list:
     episodes: N, noise: S, suction_flip: P, seed: K, env_kwargs: {...}}``, the dataset recorded
     first with those settings (every episode kept, DART noise; ``env_kwargs`` over the
     training's) when the path does not exist yet."""
+    # Minari and the recorder (PyBullet, the expert) only when demonstrations are used.
     from agents.dataset import load_demos
     from agents.recording import record_demos
 
@@ -360,6 +359,7 @@ class Experiment:
     # -- set-up --
     def setup(self) -> None:
         """Seed, make the environments and the model, use the demonstrations, build the callbacks."""
+        # torch and SB3 only when a run starts, so --help and bad flags answer at once.
         import torch
         from stable_baselines3.common.utils import set_random_seed
 
@@ -398,7 +398,7 @@ class Experiment:
         config = self.config
         if not config.demos or not (config.anchored or not config.resume):  # a resumed run needs only the anchor
             return []
-        from agents.dataset import to_transitions
+        from agents.dataset import to_transitions  # Minari: only with demonstrations
 
         start = time.perf_counter()
         demos = _load_or_record_demos(config.demos, config.env_kwargs)
@@ -415,7 +415,7 @@ class Experiment:
     def _seed_and_clone(self, demos: list, data: dict) -> None:
         """Seed the replay buffer with the demonstrations and behaviour-clone the actor on their
         transitions ``data`` (:func:`agents.dataset.to_transitions`)."""
-        from agents.cloning import clone_actions, demo_labels, fill_replay_buffer
+        from agents.cloning import clone_actions, demo_labels, fill_replay_buffer  # torch, SB3 buffers
 
         if self.config.algo in OFF_POLICY:
             added = fill_replay_buffer(self.model, demos)
@@ -427,6 +427,7 @@ class Experiment:
 
     def _anchor(self, data: dict):
         """The :class:`agents.finetune.DemoAnchor` the YAML asks for on the demonstrations' transitions."""
+        # torch and SB3 callbacks: only for an anchored run.
         from agents.cloning import BehaviourCloning, demo_labels
         from agents.finetune import DemoAnchor
 
@@ -491,7 +492,7 @@ class Experiment:
             self.evaluator = None
 
     def _learning_curve(self) -> None:
-        from jenga_gym.plots import plot_learning_curve
+        from jenga_gym.plots import plot_learning_curve  # matplotlib: only once a run has a curve
 
         name = self.run_folder.parent.name.upper()
         curves = {f"{name}, single block": read_evaluations(self.run_folder)}
@@ -506,6 +507,7 @@ class Experiment:
 
     def compare(self) -> None:
         """The closing comparison of the saved model with the scripted expert, into ``comparison/``."""
+        # The evaluation loads SB3 models: only for the closing comparison.
         from agents.evaluate import evaluate, print_table, summarize, write_outputs
 
         config, episodes = self.config, self.config.final_eval_episodes

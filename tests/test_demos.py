@@ -3,6 +3,7 @@ behaviour cloning (agents.cloning), the command line (agents.demos)."""
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import gymnasium as gym
@@ -256,3 +257,36 @@ def test_pretrain_on_labels_sets_a_small_exploration_std(noisy, env):
     assert mean_std() < 0.3
     with pytest.raises(ValueError, match="exploration_std must be > 0 or None"):
         pretrain_policy(model, noisy[1], epochs=1, exploration_std=0.0)
+
+
+# -- the attempts as Ray tasks ------------------------------------------------------------------
+def _episode_arrays(episode) -> dict[str, np.ndarray]:
+    arrays = {"actions": episode.actions, "rewards": episode.rewards, "terminations": episode.terminations,
+              "truncations": episode.truncations}
+    arrays.update({f"observations/{k}": v for k, v in episode.observations.items()})
+    arrays.update({f"infos/{k}": v for k, v in episode.infos.items()})
+    return arrays
+
+
+def test_recording_on_ray_writes_the_serial_dataset(tmp_path, capsys):
+    pytest.importorskip("ray")
+    # DART noise 0.6 on the top layer: some attempts fail, so a second batch of attempts is needed.
+    settings = {"env_kwargs": {"start_layers": MAX_LAYERS}, "seed": 0, "noise": 0.6}
+    serial = record_demos(3, path_or_id=tmp_path / "serial", progress=False, max_attempts=12, **settings)
+    assert serial.attempts > serial.episodes == 3, "the setting should include a failed attempt"
+    on_ray = record_from_argv(["--episodes", "3", "--output", str(tmp_path / "ray"), "--env-kwargs",
+                               f"start_layers:{MAX_LAYERS}", "--noise", "0.6", "--max-attempts", "12",
+                               "--ray-address", "local:2", "--no-progress"])
+    assert f"seeds 0..{serial.attempts - 1}" in capsys.readouterr().out
+    assert (on_ray.episodes, on_ray.attempts, on_ray.successes, on_ray.seeds, on_ray.transitions) == (
+        serial.episodes, serial.attempts, serial.successes, serial.seeds, serial.transitions)
+    expected, got = load_demos(tmp_path / "serial"), load_demos(tmp_path / "ray")
+    assert [ep.id for ep in got] == [ep.id for ep in expected] == [0, 1, 2]
+    for a, b in zip(expected, got, strict=True):
+        arrays_a, arrays_b = _episode_arrays(a), _episode_arrays(b)
+        assert sorted(arrays_a) == sorted(arrays_b) and "infos/expert_action" in arrays_a
+        for key, value in arrays_a.items():
+            np.testing.assert_array_equal(arrays_b[key], value, err_msg=key)
+    # The dataset's description (seeds, attempts, successes) is the serial one's too.
+    meta = [json.loads((tmp_path / name / "data" / "metadata.json").read_text()) for name in ("serial", "ray")]
+    assert meta[0]["description"] == meta[1]["description"]

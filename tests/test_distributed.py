@@ -284,42 +284,116 @@ def _wait_for_port(port: int, process: subprocess.Popen, timeout: float) -> None
     raise TimeoutError(f"the head node did not listen on {port} within {timeout} s")
 
 
-def test_cluster_path_on_a_head_node_started_here(tmp_path):
-    port = _free_port()
-    token = tmp_path / "auth_token"
-    token.write_text(secrets.token_hex(32))
-    env = {**os.environ, "RAY_AUTH_TOKEN_PATH": str(token), "RAY_USAGE_STATS_ENABLED": "0"}
-    for name in ("RAY_AUTH_MODE", "RAY_AUTH_TOKEN", "RAY_ADDRESS"):
-        env.pop(name, None)
-    # 3 CPUs, not this machine's count: a driver that reports 3 is on this head node, not a runtime of its own.
-    head = subprocess.Popen([str(RAY_CLI), "start", "--head", "--block", "--port", str(port), "--num-cpus", "3",
-                             "--include-dashboard=false", "--disable-usage-stats"], env=env, cwd=tmp_path,
-                            stdout=open(tmp_path / "head.log", "w"), stderr=subprocess.STDOUT)
-    try:
-        _wait_for_port(port, head, timeout=60)
-        address = f"127.0.0.1:{port}"
+def _descendants(pid: int) -> set[int]:
+    """Every live process below ``pid`` (from /proc)."""
+    parent_of = {}
+    for proc in Path("/proc").iterdir():
+        if proc.name.isdigit():
+            try:
+                parent_of[int(proc.name)] = int((proc / "stat").read_text().rsplit(")", 1)[1].split()[1])
+            except OSError:
+                continue
+    found, frontier = set(), {pid}
+    while frontier:
+        frontier = {child for child, parent in parent_of.items() if parent in frontier} - found
+        found |= frontier
+    return found
+
+
+class HeadNode:
+    """``ray start --head --block`` on this machine, with a token of its own; :meth:`stop` sends SIGTERM to that one
+    process, by its PID (it drains and stops the whole node; DESIGN.md, section 7)."""
+
+    def __init__(self, folder: Path, cpus: int = 3):
+        self.port = _free_port()
+        self.address = f"127.0.0.1:{self.port}"
+        self.folder = folder
+        token = folder / "auth_token"
+        token.write_text(secrets.token_hex(32))
+        self.env = {**os.environ, "RAY_AUTH_TOKEN_PATH": str(token), "RAY_USAGE_STATS_ENABLED": "0"}
+        for name in ("RAY_AUTH_MODE", "RAY_AUTH_TOKEN", "RAY_ADDRESS"):
+            self.env.pop(name, None)
+        self.process = subprocess.Popen(
+            [str(RAY_CLI), "start", "--head", "--block", "--port", str(self.port), "--num-cpus", str(cpus),
+             "--include-dashboard=false", "--disable-usage-stats"], env=self.env, cwd=folder,
+            stdout=open(folder / "head.log", "w"), stderr=subprocess.STDOUT)
+        try:
+            _wait_for_port(self.port, self.process, timeout=90)
+        except BaseException:
+            self.stop()
+            raise
+
+    def stop(self) -> None:
+        if self.process.poll() is None:
+            self.process.send_signal(signal.SIGTERM)
+        try:
+            self.process.wait(timeout=60)
+        except subprocess.TimeoutExpired:
+            self.process.kill()
+            self.process.wait()
+
+
+@pytest.fixture(scope="class")
+def head_node(tmp_path_factory):
+    """One head node for the tests of a class (starting one takes seconds); stopped after them if a test has
+    not stopped it."""
+    node = HeadNode(tmp_path_factory.mktemp("head"))
+    yield node
+    node.stop()
+
+
+@pytest.mark.usefixtures("head_node")
+class TestOnAHeadNodeStartedHere:
+    """In this order: a driver on the head node, an evaluation through its address, then the node stopped."""
+
+    def test_a_driver_joins_it_and_runs_tasks_there(self, head_node, tmp_path):
         driver = tmp_path / "driver.py"
         driver.write_text(_DRIVER)
-        done = subprocess.run([sys.executable, str(driver), address], env=env, capture_output=True, text=True,
-                              timeout=120, cwd=REPO)
+        done = subprocess.run([sys.executable, str(driver), head_node.address], env=head_node.env,
+                              capture_output=True, text=True, timeout=120, cwd=REPO)
         assert done.returncode == 0, done.stderr[-3000:]
         report = json.loads(done.stdout.strip().splitlines()[-1])
+        # 3 CPUs, not this machine's count: a driver that reports 3 is on this head node, not a runtime of its own.
         assert report["cpus"] == 3
         assert [r[0] for r in report["results"]] == [x * x for x in range(5)]
         assert report["auth_mode"] == "token"
         # A driver with another token is refused, with the address and the fix in the message.
         wrong = tmp_path / "wrong_token"
         wrong.write_text(secrets.token_hex(32))
-        refused = subprocess.run([sys.executable, str(driver), address], env={**env, "RAY_AUTH_TOKEN_PATH": str(wrong)},
-                                 capture_output=True, text=True, timeout=120, cwd=REPO)
+        refused = subprocess.run([sys.executable, str(driver), head_node.address],
+                                 env={**head_node.env, "RAY_AUTH_TOKEN_PATH": str(wrong)}, capture_output=True,
+                                 text=True, timeout=120, cwd=REPO)
         assert refused.returncode != 0
         assert "RayConnectionError" in refused.stderr and "ray get-auth-token" in refused.stderr
-    finally:
-        head.send_signal(signal.SIGTERM)  # this one process, by its PID: it drains and stops the whole node
-        try:
-            head.wait(timeout=60)
-        except subprocess.TimeoutExpired:
-            head.kill()
-            head.wait()
-    with pytest.raises(OSError):
-        socket.create_connection(("127.0.0.1", port), timeout=2).close()
+
+    def test_an_evaluation_through_its_address(self, head_node, tmp_path):
+        from agents.evaluate import evaluate, summarize
+
+        out = tmp_path / "eval"
+        done = subprocess.run([sys.executable, "-m", "agents.evaluate", "--policy", "scripted", "--policy", "random",
+                               "--episodes", "2", "--env-kwargs", "start_layers:17", "--ray-address",
+                               head_node.address, "--output", str(out), "--no-progress"], env=head_node.env,
+                              capture_output=True, text=True, timeout=300, cwd=REPO)
+        assert done.returncode == 0, done.stderr[-3000:]
+        data = json.loads((out / "results.json").read_text())
+        assert data["settings"]["ray_address"] == head_node.address
+        here = summarize(evaluate(["scripted", "random"], {"start_layers": 17}, episodes=2, progress=False))
+        for name, row in here.items():  # the episodes on the head node are this machine's serial ones
+            assert {k: v for k, v in data["summary"][name].items() if k != "wall_seconds"} == \
+                {k: v for k, v in json.loads(json.dumps(row)).items() if k != "wall_seconds"}
+        assert data["summary"]["scripted"]["blocks_placed"] == 2 and data["summary"]["random"]["blocks_placed"] == 0
+
+    def test_stopping_it_stops_that_node_and_only_that_node(self, head_node):
+        node_processes = _descendants(head_node.process.pid)
+        assert len(node_processes) >= 2  # at least its GCS server and raylet
+        # Another Ray runtime on this machine, which must outlive the head node.
+        with ray_runtime("local:1"):
+            head_node.stop()
+            assert head_node.process.returncode is not None
+            deadline = time.monotonic() + 30
+            while not all(_gone(pid) for pid in node_processes) and time.monotonic() < deadline:
+                time.sleep(0.5)
+            assert [pid for pid in node_processes if not _gone(pid)] == []
+            with pytest.raises(OSError):
+                socket.create_connection(("127.0.0.1", head_node.port), timeout=2).close()
+            assert ray_map(abs, [-4, 5], "local:1", progress=False) == [4, 5]  # the other runtime still works

@@ -195,12 +195,143 @@ def test_evaluate_argument_checks():
         evaluate(["scripted"], episodes=1, n_envs=0, progress=False)
     with pytest.raises(FileNotFoundError, match="nonexistent.zip"):
         evaluate(["scripted", "nonexistent.zip"], episodes=1, progress=False)
+    with pytest.raises(ValueError, match=r"n_envs \(2\) and ray_address \('local'\) are exclusive"):
+        evaluate(["scripted"], episodes=1, n_envs=2, ray_address="local", progress=False)
 
 
 def test_fixed_start_layers_are_kept():
     res = evaluate(["scripted"], env_kwargs={"start_layers": MAX_LAYERS}, episodes=2, seed=5, progress=False)
     expected = [(5, MAX_LAYERS, True), (6, MAX_LAYERS, True)]
     assert [(e.seed, e.start_layers, e.success) for e in res["scripted"]] == expected
+
+
+# -- episodes as Ray tasks -------------------------------------------------------------------------
+TOP = {"start_layers": MAX_LAYERS}  # single blocks on the top layer: short episodes
+WALL_KEYS = {"wall_seconds"}  # the summary's only wall-clock figure; every other number must match
+
+
+@pytest.fixture(scope="module")
+def local_ray():
+    """One local runtime of 2 CPUs for these tests: evaluate (and ray_map) use a running one as it is."""
+    ray = pytest.importorskip("ray")
+    from agents.distributed import ray_runtime
+
+    # The workers cannot import this test module (it is not installed): its functions go by value.
+    ray.cloudpickle.register_pickle_by_value(sys.modules[__name__])
+    with ray_runtime("local:2"):
+        yield
+    assert not ray.is_initialized()
+
+
+@pytest.fixture(scope="module")
+def serial_top():
+    return evaluate(["scripted", "random"], TOP, episodes=4, seed=3, progress=False)
+
+
+def _comparable(results: dict[str, list]) -> dict[str, list[dict]]:
+    """Every field of every episode but its wall time."""
+    return {name: [{k: v for k, v in asdict(e).items() if k != "wall_time"} for e in episodes]
+            for name, episodes in results.items()}
+
+
+def test_ray_evaluation_writes_the_summary_of_the_local_one(local_ray, tmp_path, capsys):
+    from agents.evaluate import main
+
+    argv = ["--policy", "scripted", "--policy", "random", "--episodes", "3", "--seed", "7", "--env-kwargs",
+            f"start_layers:{MAX_LAYERS}", "--no-progress", "--output"]
+    assert main([*argv, str(tmp_path / "local")]) == 0
+    assert main([*argv, str(tmp_path / "ray"), "--ray-address", "local:2"]) == 0
+    local, on_ray = (json.loads((tmp_path / name / "results.json").read_text()) for name in ("local", "ray"))
+    assert on_ray["settings"]["ray_address"] == "local:2" and "ray_address" not in local["settings"]
+    assert list(on_ray["summary"]) == list(local["summary"]) == ["scripted", "random"]
+    for name, row in local["summary"].items():
+        ray_row = on_ray["summary"][name]
+        assert set(ray_row) == set(row) and WALL_KEYS <= set(row)  # the same keys, the wall time among them
+        assert {k: v for k, v in ray_row.items() if k not in WALL_KEYS} == \
+            {k: v for k, v in row.items() if k not in WALL_KEYS}
+    assert local["summary"]["scripted"]["blocks_placed"] == 3 and local["summary"]["random"]["blocks_placed"] == 0
+    for name in local["episodes"]:
+        assert [{k: v for k, v in e.items() if k != "wall_time"} for e in on_ray["episodes"][name]] == \
+            [{k: v for k, v in e.items() if k != "wall_time"} for e in local["episodes"][name]]
+    assert [e["seed"] for e in on_ray["episodes"]["random"]] == [7, 8, 9]
+
+
+def _busy_ray_workers() -> list[int]:
+    """PIDs of this process's Ray workers that are running a task (Ray titles them after the task's function)."""
+    me, found = str(os.getpid()), []
+    for proc in Path("/proc").iterdir():
+        if not proc.name.isdigit():
+            continue
+        try:
+            title = (proc / "cmdline").read_bytes().split(b"\0")[0]
+            ancestor = proc.name
+            for _ in range(4):  # worker -> raylet -> this process (the runtime is started here)
+                ancestor = (Path("/proc") / ancestor / "stat").read_text().rsplit(")", 1)[1].split()[1]
+                if ancestor == me:
+                    break
+        except OSError:
+            continue
+        if title == b"ray::_run_in_worker" and ancestor == me:
+            found.append(int(proc.name))
+    return found
+
+
+def test_an_episode_whose_worker_dies_is_run_again_and_none_is_lost(local_ray, serial_top):
+    import signal
+    import threading
+    import time
+
+    killed: list[int] = []
+    stop = threading.Event()
+
+    def kill_one_busy_worker() -> None:
+        while not stop.is_set() and not killed:
+            busy = _busy_ray_workers()
+            if busy:
+                os.kill(busy[0], signal.SIGKILL)  # a worker of the runtime this test started
+                killed.append(busy[0])
+            time.sleep(0.05)
+
+    killer = threading.Thread(target=kill_one_busy_worker, daemon=True)
+    killer.start()
+    try:
+        on_ray = evaluate(["scripted", "random"], TOP, episodes=4, seed=3, progress=False, ray_address="local:2")
+    finally:
+        stop.set()
+        killer.join()
+    assert killed, "no Ray worker was seen running an episode"
+    assert _comparable(on_ray) == _comparable(serial_top)
+
+
+def _episode_in_worker(task: tuple) -> tuple[int, int, int]:
+    """An evaluation episode in a Ray worker, and which process and environment object ran it."""
+    from agents import evaluate as module
+
+    result = module._worker_episode(task)
+    return os.getpid(), id(module._WORKER["env"]), result.seed
+
+
+def test_a_ray_worker_keeps_its_environment_across_episodes(local_ray):
+    from agents.distributed import ray_map
+    from agents.evaluate import _policy_source
+
+    tasks = [("scripted", _policy_source("scripted"), None, "JengaTower-v0", TOP, seed, i)
+             for i, seed in enumerate(range(6))]
+    ran = ray_map(_episode_in_worker, tasks, "local:2", progress=False)
+    assert [seed for _, _, seed in ran] == list(range(6))
+    envs_of: dict[int, set[int]] = {}
+    for pid, env, _ in ran:
+        envs_of.setdefault(pid, set()).add(env)
+    assert all(len(envs) == 1 for envs in envs_of.values()), envs_of  # one environment per worker process
+    assert len(envs_of) < len(ran)  # and some worker ran more than one episode with it
+
+
+def test_ray_worker_loads_a_model_by_its_absolute_path(tmp_path, monkeypatch):
+    from agents.evaluate import _policy_source
+
+    monkeypatch.chdir(tmp_path)
+    assert _policy_source("models/x.zip") == str(tmp_path / "models" / "x.zip")
+    assert (_policy_source("scripted"), _policy_source("random")) == ("scripted", "random")
 
 
 # -- the command line ------------------------------------------------------------------------------
@@ -238,6 +369,9 @@ def corrupt_zip(tmp_path_factory) -> Path:
     (["--video", "x.gif", "--frame-every", "0"], "--frame-every must be >= 1, got 0"),
     (["--env-kwargs", "badentry"], "key:value"),
     (["--algo", "a2c"], "--algo"),
+    (["--n-envs", "2", "--ray-address", "local"], "--n-envs and --ray-address are mutually exclusive"),
+    (["--n-envs", "1", "--ray-address", "local:2"], "--n-envs and --ray-address are mutually exclusive"),
+    (["--ray-address", "nowhere"], "--ray-address 'nowhere'"),
 ])
 def test_cli_bad_flags(args, message):
     proc = _cli("--policy", "scripted", "--no-progress", *args)

@@ -1,9 +1,9 @@
 """agents.sweep: argument checks, skip/resume/restart of runs, demonstrations shared, the summary across seeds.
 
-The fan-out is tested with a stand-in for train.py (written by the test: the real parser plus
-``--run-id``, writing the files a run writes, with numbers it derives from the seed); the summary on run
-folders the test writes itself. The end-to-end sweep with the real train.py runs once train.py has
-``--run-id``.
+The fan-out is tested with a stand-in for train.py (written by the test: the real parser, writing the
+files a run writes, with numbers it derives from the seed, and choosing the run folder as train.py's
+``--run-id`` does: a folder without ``config.yml`` is reused, one with it refused); the summary on run
+folders the test writes itself; one tiny sweep end to end with the real train.py.
 """
 
 from __future__ import annotations
@@ -21,7 +21,6 @@ from agents import sweep
 from agents.sweep import (
     SweepError,
     collect_runs,
-    curve_band,
     main,
     plan_sweep,
     run_folder,
@@ -30,12 +29,13 @@ from agents.sweep import (
     summarize_sweep,
 )
 from agents.training import build_parser as train_parser
+from jenga_gym.stats import seed_curve_band
 
 ENV = "JengaTower-v0"
 REPS = 300  # bootstrap resamples: enough for the checks, quick
 
 _FAKE_TRAIN = r'''
-"""Stand-in for train.py: its parser (plus --run-id), the files of a run, numbers from the seed."""
+"""Stand-in for train.py: its parser, the files of a run, numbers from the seed."""
 import json, sys
 from pathlib import Path
 
@@ -47,7 +47,6 @@ from agents.training import build_parser, load_hyperparams
 behaviour_file = Path(__file__).with_name("behaviour.json")
 behaviour = json.loads(behaviour_file.read_text()) if behaviour_file.exists() else {}
 parser = build_parser()
-parser.add_argument("--run-id", type=int)
 args = parser.parse_args()
 if args.resume:
     run = Path(args.resume)
@@ -160,23 +159,18 @@ def test_train_flags_pass_through_to_every_run(tiny_conf, tmp_path, fake_train):
     assert [r.folder for r in runs] == [tmp_path / "s" / "sac" / f"{ENV}_4", tmp_path / "s" / "sac" / f"{ENV}_5"]
     command = runs[0].new_run_command()
     assert command[:2] == fake_train
-    parser = train_parser()
-    if not any("--run-id" in a.option_strings for a in parser._actions):  # until train.py has it
-        parser.add_argument("--run-id", type=int)
-    parsed = parser.parse_args(command[2:])  # what train.py receives, read by its own parser
+    parsed = train_parser().parse_args(command[2:])  # what train.py receives, read by its own parser
     assert (parsed.algo, parsed.seed, parsed.n_timesteps, parsed.eval_freq) == ("sac", 3, 300, 100)
     assert parsed.env_kwargs == {"steps_per_block": 40, "start_layers": 0} and parsed.no_progress
     assert parsed.run_id == 4 and parsed.log_folder == str(tmp_path / "s")
     assert runs[0].target_steps == 300 and runs[0].num_cpus == 1
 
 
-def test_the_default_train_command_needs_run_id(tmp_path):
-    if any("--run-id" in a.option_strings for a in train_parser()._actions):
-        runs, _ = plan_sweep(["sac"], [0], tmp_path / "s", ["-n", "10"], cwd=tmp_path)
-        assert "--run-id" in runs[0].new_run_command()
-    else:
-        with pytest.raises(SweepError, match="no --run-id flag"):
-            plan_sweep(["sac"], [0], tmp_path / "s", ["-n", "10"], cwd=tmp_path)
+def test_the_default_train_command_is_this_checkouts_train_py(tmp_path):
+    runs, _ = plan_sweep(["sac"], [4], tmp_path / "s", ["-n", "10"], cwd=tmp_path)
+    command = runs[0].new_run_command()
+    assert command[:2] == [sys.executable, str(Path(sweep.__file__).resolve().parent.parent / "train.py")]
+    assert command[command.index("--run-id") + 1] == "5"
 
 
 # -- skip, resume, restart -------------------------------------------------------------------------
@@ -231,16 +225,32 @@ def test_a_folder_made_with_other_settings_is_refused(tiny_conf, tmp_path, fake_
     plan_sweep(["sac"], [0, 1], folder, ["-conf", str(tiny_conf), "-n", "5000"], command=fake_train, cwd=tmp_path)
 
 
-def test_sweep_over_a_local_ray_runtime(tiny_conf, tmp_path, fake_train, capsys):
+def test_sweep_over_a_local_ray_runtime(tmp_path, fake_train, capsys, monkeypatch):
     folder = tmp_path / "s"
     _behave(fake_train)
-    runs, _ = plan_sweep(["sac", "td3"], [0, 1], folder, ["-conf", str(tiny_conf), "--eval-freq", "500",
-                                                          "--final-eval-episodes", "10"], command=fake_train,
-                         cwd=tmp_path)
-    results = run_sweep(runs, [], "local:2", progress=False)
+    conf = _conf_with_demos(tmp_path / "d.yml", {"path": "demos/top", "episodes": 2,
+                                                 "env_kwargs": {"start_layers": 17, "blocks_per_episode": 1}})
+    runs, jobs = plan_sweep(["sac", "td3"], [0, 1], folder, ["-conf", str(conf), "--eval-freq", "50",
+                                                             "--final-eval-episodes", "10"], command=fake_train,
+                            cwd=tmp_path)
+    recordings = []
+    record = sweep.record_demos_job
+
+    def record_and_keep(job, **kwargs):
+        recordings.append(record(job, **kwargs))
+        return recordings[-1]
+
+    monkeypatch.setattr(sweep, "record_demos_job", record_and_keep)
+    results = run_sweep(runs, jobs, "local:2", progress=False)
     assert [(r["algo"], r["seed"], r["state"]) for r in results] == [
         ("sac", 0, "finished"), ("sac", 1, "finished"), ("td3", 0, "finished"), ("td3", 1, "finished")]
     assert "td3 seed 1: started" in capsys.readouterr().err
+    # The shared recording ran once, before the runs, its attempts on Ray too.
+    (done,) = recordings
+    assert done["action"] == "recorded" and done["command"][-2:] == ["--ray-address", "local:2"]
+    from agents.dataset import load_demos
+
+    assert [int(ep.infos["start_layers"][0]) for ep in load_demos(str(tmp_path / "demos" / "top"))] == [17, 17]
 
 
 def test_ctrl_c_stops_running_runs_cleanly(tiny_conf, tmp_path, fake_train):
@@ -291,7 +301,8 @@ def test_demonstrations_are_recorded_once_for_every_run(tmp_path, fake_train):
     recorded = demos_parser().parse_args(job.command()[3:])  # what python -m agents.demos receives
     assert (recorded.episodes, recorded.all, recorded.noise, recorded.seed, recorded.output) == (
         2, True, 0.3, 7, "out/demos/shared")
-    assert recorded.env_kwargs == job.env_kwargs and recorded.suction_flip == 0.0
+    assert recorded.env_kwargs == job.env_kwargs and recorded.suction_flip == 0.0 and recorded.ray_address is None
+    assert demos_parser().parse_args(job.command("local:2")[3:]).ray_address == "local:2"  # --ray-address passed on
     (tmp_path / "out" / "demos" / "shared").mkdir(parents=True)  # once it exists, nothing is recorded
     assert plan_sweep(["sac"], [0], tmp_path / "s", ["-conf", str(conf)], command=fake_train, cwd=tmp_path)[1] == []
 
@@ -391,15 +402,15 @@ def test_summary_across_seeds(tmp_path):
 def test_curve_band_on_different_evaluation_steps():
     a = ([0, 100, 200, 300], [0.0, 0.2, 0.4, 0.6])
     b = ([0, 150, 300], [0.0, 0.6, 0.6])
-    band = curve_band([a, b], reps=REPS)
+    band = seed_curve_band([a, b], reps=REPS)
     assert band["timesteps"] == [0, 300]  # the steps both have
     assert band["mean"] == pytest.approx([0.0, 0.6])
     c = ([50, 250], [0.5, 0.5])
-    band = curve_band([a, c], reps=REPS)  # no common step: interpolated within [50, 250]
+    band = seed_curve_band([a, c], reps=REPS)  # no common step: interpolated within [50, 250]
     assert band["timesteps"] == [50, 100, 200, 250]
     assert band["mean"] == pytest.approx([(0.1 + 0.5) / 2, (0.2 + 0.5) / 2, (0.4 + 0.5) / 2, (0.5 + 0.5) / 2])
     with pytest.raises(ValueError, match="no common range"):
-        curve_band([([0, 10], [0, 1]), ([20, 30], [0, 1])], reps=REPS)
+        seed_curve_band([([0, 10], [0, 1]), ([20, 30], [0, 1])], reps=REPS)
 
 
 def test_collect_runs_ignores_abandoned_folders_and_reports_wall_source(tmp_path):
@@ -428,8 +439,6 @@ def test_summarize_only_command(tmp_path, capsys):
 
 
 # -- end to end, with the real train.py --------------------------------------------------------------
-@pytest.mark.skipif(not any("--run-id" in a.option_strings for a in train_parser()._actions),
-                    reason="train.py has no --run-id yet (the sweep's run folders need it)")
 def test_tiny_sweep_end_to_end(tmp_path, monkeypatch):
     conf = tmp_path / "tiny_sac.yml"
     conf.write_text(yaml.safe_dump({ENV: {
