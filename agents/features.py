@@ -67,29 +67,29 @@ class JengaFeatures(BaseFeaturesExtractor):
         self.register_buffer("obs_scale", scale)
         goal_scale = th.tensor([0.3, 0.3, 0.3] + [1.0] * (n_goal - 3))
         self.register_buffer("goal_scale", goal_scale)
-
-    def _field(self, obs: th.Tensor, name: str) -> th.Tensor:
-        return obs[..., self._slices[name]]
+        # Derived constants for the one-pass forward (not saved: a model's zip keeps only the two above).
+        self.register_buffer("input_scale", th.cat([scale, goal_scale, goal_scale]), persistent=False)
+        self.register_buffer("fine_scale", th.tensor([s for _, s in FINE_SCALES for _ in range(3)]),
+                             persistent=False)
+        # The three heading pairs, as (cos, sin) indices into [observation, achieved, desired]:
+        # sin(a - b) = a_sin b_cos - a_cos b_sin.
+        sl, desired = self._slices, n_obs + n_goal
+        pairs = ((sl["slot_yaw_cos_sin_2"].start, sl["block_yaw_cos_sin_2"].start),
+                 (desired + 3, n_obs + 3),
+                 (sl["target_tool_yaw_cos_sin"].start, sl["tool_yaw_cos_sin"].start))
+        for name, index in (("heading_a_cos", [a for a, _ in pairs]), ("heading_b_cos", [b for _, b in pairs])):
+            self.register_buffer(name, th.tensor(index), persistent=False)
 
     def forward(self, observations: dict[str, th.Tensor]) -> th.Tensor:
         obs = observations["observation"]
         achieved, desired = observations["achieved_goal"], observations["desired_goal"]
-        f = self._field
-        vectors = {
-            "slot_minus_block": f(obs, "slot_minus_block"),
-            "block_minus_tool": f(obs, "block_minus_tool"),
-            "tool_lag": f(obs, "target_tool_position") - f(obs, "tool_position"),
-            "goal_minus_achieved": desired[..., :3] - achieved[..., :3],
-        }
-        fine = [th.tanh(vectors[name] / scale) for name, scale in FINE_SCALES]
-
-        def sin_diff(a: th.Tensor, b: th.Tensor) -> th.Tensor:  # sin(angle_a - angle_b) from (cos, sin)
-            return a[..., 1:2] * b[..., 0:1] - a[..., 0:1] * b[..., 1:2]
-
-        headings = [
-            sin_diff(f(obs, "slot_yaw_cos_sin_2"), f(obs, "block_yaw_cos_sin_2")),  # doubled already
-            sin_diff(desired[..., 3:5], achieved[..., 3:5]),
-            sin_diff(f(obs, "target_tool_yaw_cos_sin"), f(obs, "tool_yaw_cos_sin")),
-        ]
-        return th.cat([obs / self.obs_scale, achieved / self.goal_scale, desired / self.goal_scale, *fine, *headings],
-                      dim=-1)
+        sl = self._slices
+        smb, bmt = obs[..., sl["slot_minus_block"]], obs[..., sl["block_minus_tool"]]
+        lag = obs[..., sl["target_tool_position"]] - obs[..., sl["tool_position"]]
+        goal = desired[..., :3] - achieved[..., :3]
+        # FINE_SCALES' vectors side by side, squashed in one call.
+        fine = th.tanh(th.cat([smb, smb, bmt, lag, goal, goal], dim=-1) / self.fine_scale)
+        inputs = th.cat([obs, achieved, desired], dim=-1)
+        a_cos, b_cos = self.heading_a_cos, self.heading_b_cos
+        headings = (inputs[..., a_cos + 1] * inputs[..., b_cos] - inputs[..., a_cos] * inputs[..., b_cos + 1])
+        return th.cat([inputs / self.input_scale, fine, headings], dim=-1)

@@ -23,7 +23,12 @@ Measured in one run (absolute rates drift with machine load: compare the ratios)
    blocks on a 17-layer tower, ``gym.make("JengaTower-v0", blocks_per_episode=3, start_layers=17)``,
    for the physics presets "fast" and "full" (interleaved, R rounds, one episode of at most M steps
    each, reset outside the clock; sim time from ``info["sim_time"]``). The third block completes the
-   54-block tower, so the 2 s stand test with every block dynamic is part of the episode.
+   54-block tower, so the 2 s stand test with every block dynamic is part of the episode. Its "x panda"
+   is the env step rate over panda's random-action rate measured just before and after the episode.
+   (The whole build from an empty table is ``bench/whole_build.py``.)
+
+Besides the loop rate (policy and resets included), each configuration's rate of ``env.step`` timed
+alone is shown, also against panda's loop rate.
 """
 
 from __future__ import annotations
@@ -56,7 +61,9 @@ PRESET_TRADES = {
     "fast": "only the top dynamic_layers layers of the settled tower are in the solver while a block is "
             "handled (the rest frozen: static, asleep); after every release the whole tower is dynamic "
             "until every block rests, so placement/collapse are judged with every block dynamic; a held "
-            "block clear of everything by 2 cm is solved with fewer iterations",
+            "block clear of everything by 2 cm is solved with fewer iterations and without the cup-block contact; "
+            "resting blocks are put to sleep once the tower has settled (contact, each release and the stand "
+            "test wake them)",
     "full": "every block dynamic all the time: slowest, most faithful (a hard knock on the top also "
             "moves the lower layers at once)",
 }
@@ -74,6 +81,7 @@ class Config:
         self.env.action_space.seed(seed)
         self.expert = ScriptedExpert(action_mode) if policy == "expert" else None
         self.rates: list[float] = []
+        self.step_rates: list[float] = []  # env.step timed alone
         self.reset_share: list[float] = []
         self.policy_share: list[float] = []
         self.episodes: list[int] = []
@@ -84,18 +92,22 @@ class Config:
             return self.expert.predict(obs)[0]
         return self.env.action_space.sample()
 
-    def measure(self, steps: int, round_index: int) -> float:
+    def measure(self, steps: int, round_index: int, record: bool = True) -> float:
+        """Run ``steps`` env steps from ``reset(seed=seed + round_index)``. :return: steps/s, resets included
+        (kept in the configuration's lists unless ``record`` is False)"""
         env, act = self.env, self.act
         obs, _ = env.reset(seed=self.seed + round_index)
-        t_reset = t_policy = 0.0
+        t_reset = t_policy = t_step = 0.0
         episodes = successes = 0
         clock = time.perf_counter
         t0 = clock()
         for _ in range(steps):
             tp = clock()
             action = act(obs)
-            t_policy += clock() - tp
+            ts = clock()
             obs, _, terminated, truncated, info = env.step(action)
+            t_step += clock() - ts
+            t_policy += ts - tp
             if terminated or truncated:
                 episodes += 1
                 successes += bool(info.get("is_success", False))
@@ -104,7 +116,10 @@ class Config:
                 t_reset += clock() - tr
         wall = clock() - t0
         rate = steps / wall
+        if not record:
+            return rate
         self.rates.append(rate)
+        self.step_rates.append(steps / t_step)
         self.reset_share.append(t_reset / wall)
         self.policy_share.append(t_policy / wall)
         self.episodes.append(episodes)
@@ -162,7 +177,7 @@ def main(argv: list[str] | None = None) -> int:
     warm = min(100, args.steps)
     for c in configs:  # warm-up: caches, first-call costs
         c.measure(warm, 10_000)
-        for lst in (c.rates, c.reset_share, c.policy_share, c.episodes, c.successes):
+        for lst in (c.rates, c.step_rates, c.reset_share, c.policy_share, c.episodes, c.successes):
             lst.clear()
     print(f"single-block task: {args.steps} steps per measurement, {args.repeat} rounds, seed {args.seed}, "
           f"order rotated each round")
@@ -191,6 +206,7 @@ def main(argv: list[str] | None = None) -> int:
         for preset in rotated(list(PRESETS), r):
             d = tower[preset]
             env = d["env"]
+            panda_before = panda.measure(min(500, args.steps), 20_000 + r, record=False) if panda is not None else None
             obs, info = env.reset(seed=args.seed + r)
             sim0 = info["sim_time"]
             n = 0
@@ -209,13 +225,16 @@ def main(argv: list[str] | None = None) -> int:
             d["steps"].append(n)
             d["placed"].append(info["blocks_placed"])
             d["ok"].append(bool(info["is_success"]) and not info["collapsed"])
+            if panda is not None:
+                panda_rate = 0.5 * (panda_before + panda.measure(min(500, args.steps), 30_000 + r, record=False))
+                d.setdefault("x_panda", []).append(n / wall / panda_rate)
 
     # -- report -----------------------------------------------------------------------------
     med = statistics.median
     print()
     print("1/2. env steps/s (random actions / scripted expert; resets included as they happen)")
-    header = (f"{'configuration':<34} {'steps/s':>8} {'(best)':>8} {'x panda':>8} {'eps/run':>7} "
-              f"{'success':>7} {'reset %':>7} {'policy %':>8}")
+    header = (f"{'configuration':<34} {'steps/s':>8} {'(best)':>8} {'x panda':>8} {'step alone':>10} "
+              f"{'x panda':>8} {'eps/run':>7} {'success':>7} {'reset %':>7} {'policy %':>8}")
     print(header)
     print("-" * len(header))
     for c in configs:
@@ -225,13 +244,20 @@ def main(argv: list[str] | None = None) -> int:
             ratio = f"{'1.00x':>8}"
         else:
             ratio = f"{'-':>8}"
+        alone = f"{med(c.step_rates):>10.0f}"
+        if panda is not None:
+            alone += f" {med([a / b for a, b in zip(c.step_rates, panda.rates, strict=True)]):>7.2f}x"
+        else:
+            alone += f" {'-':>8}"
         eps = med(c.episodes)
         succ = (f"{sum(c.successes) / sum(c.episodes):>7.0%}" if c.policy == "expert" and sum(c.episodes)
                 else f"{'-':>7}")
-        print(f"{c.label:<34} {med(c.rates):>8.0f} {max(c.rates):>8.0f} {ratio} {eps:>7.0f} {succ} "
+        print(f"{c.label:<34} {med(c.rates):>8.0f} {max(c.rates):>8.0f} {ratio} {alone} {eps:>7.0f} {succ} "
               f"{100 * med(c.reset_share):>6.1f}% {100 * med(c.policy_share):>7.1f}%")
     print("steps/s: median over rounds (best beside it); x panda: median over rounds of rate / panda's rate in "
-          "the same round; eps/run: episodes ended per measurement; reset %, policy %: share of the wall time "
+          "the same round; step alone: steps per second of time inside env.step (no policy, no reset), and its "
+          "x panda against panda's steps/s (random actions, resets included: the DESIGN.md section 7 figure); "
+          "eps/run: episodes ended per measurement; reset %, policy %: share of the wall time "
           "in env.reset() and in choosing the action (action_space.sample() or expert.predict()).")
     print()
     print("reset alone (ms per reset: median, min..max)")
@@ -250,20 +276,22 @@ def main(argv: list[str] | None = None) -> int:
     print()
     print(f"3. whole tower: expert places blocks 52-54 on a 17-layer tower (blocks_per_episode=3, start_layers=17, "
           f"cartesian), one episode (<= {args.tower_steps} steps) per round, {args.repeat} rounds")
-    header = (f"{'preset':<7} {'sim s / wall s':>14} {'(best)':>8} {'env steps/s':>11} {'steps':>6} "
+    header = (f"{'preset':<7} {'sim s / wall s':>14} {'(best)':>8} {'env steps/s':>11} {'x panda':>8} {'steps':>6} "
               f"{'sim s':>6} {'wall s':>7} {'placed':>6} {'ok':>5}")
     print(header)
     print("-" * len(header))
     for preset in PRESETS:
         d = tower[preset]
-        print(f"{preset:<7} {med(d['ratio']):>14.2f} {max(d['ratio']):>8.2f} {med(d['rate']):>11.0f} "
+        x_panda = f"{med(d['x_panda']):>7.2f}x" if d.get("x_panda") else f"{'-':>8}"
+        print(f"{preset:<7} {med(d['ratio']):>14.2f} {max(d['ratio']):>8.2f} {med(d['rate']):>11.0f} {x_panda} "
               f"{med(d['steps']):>6.0f} {med(d['sim']):>6.2f} {med(d['wall']):>7.2f} {min(d['placed']):>4}/3 "
               f"{sum(d['ok']):>2}/{len(d['ok'])}")
     for preset in PRESETS:
         cfg = PhysicsConfig.preset(preset)
         print(f"  {preset}: dt 1/{1 / cfg.time_step:.0f} s, {cfg.solver_iterations} solver iterations, "
               f"{cfg.substeps} substeps per env step, dynamic_layers {cfg.dynamic_layers}, free_air_iterations "
-              f"{cfg.free_air_iterations}, sleeping {cfg.sleeping}: "
+              f"{cfg.free_air_iterations}, free_air_cup_collision {cfg.free_air_cup_collision}, "
+              f"sleep_resting_blocks {cfg.sleep_resting_blocks}, sleeping {cfg.sleeping}: "
               f"{PRESET_TRADES[preset]}")
     print("  ok: all 3 placed, no collapse and the finished tower stood 2 s (is_success); "
           "sim s includes that stand test")

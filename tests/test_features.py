@@ -79,3 +79,59 @@ def test_saved_model_needs_nothing_but_its_zip(env, tmp_path):
     again = SAC.load(tmp_path / "m.zip", device="cpu", custom_objects={"buffer_size": 1})
     assert isinstance(again.actor.features_extractor, JengaFeatures)
     np.testing.assert_array_equal(again.predict(obs, deterministic=True)[0], before)
+
+
+def _reference_features(extractor: JengaFeatures, obs: dict[str, torch.Tensor]) -> torch.Tensor:
+    """The feature map written field by field, as it was defined before the one-pass forward."""
+    o, achieved, desired = obs["observation"], obs["achieved_goal"], obs["desired_goal"]
+
+    def f(name: str) -> torch.Tensor:
+        return o[..., OBSERVATION_SLICES[name]]
+
+    vectors = {
+        "slot_minus_block": f("slot_minus_block"),
+        "block_minus_tool": f("block_minus_tool"),
+        "tool_lag": f("target_tool_position") - f("tool_position"),
+        "goal_minus_achieved": desired[..., :3] - achieved[..., :3],
+    }
+    fine = [torch.tanh(vectors[name] / scale) for name, scale in FINE_SCALES]
+
+    def sin_diff(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
+        return a[..., 1:2] * b[..., 0:1] - a[..., 0:1] * b[..., 1:2]
+
+    headings = [sin_diff(f("slot_yaw_cos_sin_2"), f("block_yaw_cos_sin_2")),
+                sin_diff(desired[..., 3:5], achieved[..., 3:5]),
+                sin_diff(f("target_tool_yaw_cos_sin"), f("tool_yaw_cos_sin"))]
+    return torch.cat([o / extractor.obs_scale, achieved / extractor.goal_scale, desired / extractor.goal_scale,
+                      *fine, *headings], dim=-1)
+
+
+def test_one_pass_forward_equals_the_field_by_field_definition(env):
+    """Real observations of random and expert steps, plus wide random values: the same bits."""
+    from agents.scripted import ScriptedExpert
+
+    extractor = JengaFeatures(env.observation_space)
+    expert = ScriptedExpert("cartesian")
+    rows: dict[str, list[np.ndarray]] = {k: [] for k in env.observation_space.spaces}
+    env.action_space.seed(0)
+    for seed in range(4):
+        obs, _ = env.reset(seed=seed)
+        for _ in range(60):
+            action = expert.predict(obs)[0] if seed % 2 else env.action_space.sample()
+            obs, _, terminated, truncated, _ = env.step(action)
+            for k in rows:
+                rows[k].append(obs[k])
+            if terminated or truncated:
+                break
+    batch = {k: torch.as_tensor(np.array(v)) for k, v in rows.items()}
+    rng = np.random.default_rng(0)
+    wide = {k: torch.as_tensor(rng.normal(scale=0.5, size=(64, *space.shape)).astype(np.float32))
+            for k, space in env.observation_space.spaces.items()}
+    with torch.no_grad():
+        for obs in (batch, wide):
+            assert torch.equal(extractor(obs), _reference_features(extractor, obs))
+
+
+def test_saved_state_holds_only_the_two_scales(env):
+    """The one-pass forward's constants are not saved: the shipped model zips load unchanged."""
+    assert set(JengaFeatures(env.observation_space).state_dict()) == {"obs_scale", "goal_scale"}

@@ -256,11 +256,12 @@ def test_pick_carry_release():
         np.testing.assert_array_equal(scene.suction.state(), [1.0, 1.0])
         offset = block_position(scene, b) - tool(scene)
         assert np.hypot(*offset[:2]) < 0.002  # sealed near the centre of the top face
-        # Carried: the block follows the tool up and across.
+        # Carried: the block follows the tool up and across. (The offset above was read while the cup
+        # pressed into the block; carried, it hangs where the seal was made, about 1 mm lower.)
         for target in (top + [0, 0, 0.08], top + [0.06, 0.05, 0.10], top + [0.06, 0.05, 0.03]):
             drive(scene, target, True)
             assert scene.suction.held == b
-            np.testing.assert_allclose(block_position(scene, b) - tool(scene), offset, atol=1e-3)
+            np.testing.assert_allclose(block_position(scene, b) - tool(scene), offset, atol=1.5e-3)
         assert np.linalg.norm(block_position(scene, b) - start) > 0.07
         # Released: it drops onto the table and stays there when the tool leaves.
         held_at = block_position(scene, b).copy()

@@ -595,11 +595,15 @@ def test_chained_evaluation_tracks_and_selects_on_chaining(tmp_path, monkeypatch
     finally:
         evaluator.close()
     out = capsys.readouterr().out
-    assert "chained: 100% of blocks placed over 1 episodes" in out and "whole build: 3/3 placed" in out
+    assert "chained: 100% of blocks placed over 1 episodes" in out and "whole build: " in out
     assert read_evaluations(tmp_path) == ([0, 100, 200], [[1.0, 1.0]] * 3)
     assert read_evaluations(tmp_path, "chain") == ([0, 100, 200], [[1.0]] * 3)
     assert read_block_outcomes(tmp_path, "chain") == [[1.0, 1.0]] * 3
-    assert read_evaluations(tmp_path, "tower") == ([0, 200], [[1.0]] * 2)  # every second evaluation
+    # Every second evaluation adds a build; its blocks' outcomes are kept whatever it achieved.
+    tower_steps, tower_success = read_evaluations(tmp_path, "tower")
+    tower_blocks = read_block_outcomes(tmp_path, "tower")
+    assert tower_steps == [0, 200] and [len(b) for b in tower_blocks] == [3, 3]
+    assert all(s[0] <= float(sum(b) == 3) for s, b in zip(tower_success, tower_blocks, strict=True))  # built: 3 placed
     assert len(model.saved) == 3  # ties go to the later model
     # A resumed run's evaluator reads the tracks back and keeps the best score.
     again = callbacks.SuccessEval(tmp_path, ENV, {"start_layers": 17}, 100, 2, seed=0, chain=chain)

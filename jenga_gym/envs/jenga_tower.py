@@ -13,14 +13,14 @@ from gymnasium import spaces
 from jenga_gym.kinematics import (
     ArmSpec,
     UnreachableError,
-    forward_kinematics,
+    dh_table,
     frame_yaw,
     inverse_kinematics,
     q5_for_heading,
 )
 from jenga_gym.sim.config import PhysicsConfig
 from jenga_gym.sim.scene import FeederConfig, JengaScene
-from jenga_gym.success import CRITERIA, block_yaw, goal_errors, placement_errors
+from jenga_gym.success import CRITERIA, goal_errors, placement_errors
 from jenga_gym.tower import TowerLayout
 
 __all__ = ["JengaTowerEnv", "OBSERVATION_LAYOUT", "OBSERVATION_SLICES", "ACTION_SCALES", "obs_field"]
@@ -76,8 +76,43 @@ def obs_field(observation: np.ndarray, name: str) -> np.ndarray:
     return np.asarray(observation)[..., OBSERVATION_SLICES[name]]
 
 
-def _doubled(yaw) -> np.ndarray:
-    return np.stack([np.cos(2 * np.asarray(yaw)), np.sin(2 * np.asarray(yaw))], axis=-1)
+def _row_norms(vectors: np.ndarray) -> np.ndarray:
+    """``np.linalg.norm(vectors, axis=1)`` (the same reduction, so the same bits) without its checks."""
+    return np.sqrt(np.add.reduce(vectors * vectors, axis=1))
+
+
+def _quat_yaw(quat) -> float:
+    """``success.block_yaw`` of one quaternion (x, y, z, w), in scalar arithmetic (the same operations,
+    the same result to the last bit, without numpy's per-call overhead)."""
+    x, y, z, w = quat
+    return float(np.arctan2(2.0 * (x * y + z * w), 1.0 - 2.0 * (y * y + z * z)))
+
+
+class _GoalKinematics:
+    """Forward kinematics of one joint configuration: ``kinematics.forward_kinematics`` with its
+    DH matrices built from Python floats (the same operations and matrix products, so the same
+    result to the last bit, at a fraction of the per-call cost of the batched version).
+
+    :param spec: the arm
+    """
+
+    def __init__(self, spec: ArmSpec):
+        table = dh_table(spec)
+        self._rows = []
+        for a, alpha, d, offset in table.tolist():
+            ca, sa = round(math.cos(alpha), 15), round(math.sin(alpha), 15)  # as kinematics snaps them
+            self._rows.append((a, ca, sa, -sa * d, ca * d, offset))
+
+    def tool_pose(self, q: np.ndarray) -> tuple[np.ndarray, float]:
+        """Tool position (m) and heading (rad) at joint angles ``q``."""
+        current = np.eye(4)
+        cos, sin = math.cos, math.sin
+        for (a, ca, sa, y, z, offset), qi in zip(self._rows, [*q.tolist(), 0.0], strict=True):
+            theta = qi + offset
+            ct, st = cos(theta), sin(theta)
+            current = current @ np.array([[ct, -st, 0.0, a], [st * ca, ct * ca, -sa, y],
+                                          [st * sa, ct * sa, ca, z], [0.0, 0.0, 0.0, 1.0]])
+        return current[:3, 3].copy(), frame_yaw(current)
 
 
 class JengaTowerEnv(gym.Env):
@@ -301,6 +336,7 @@ class JengaTowerEnv(gym.Env):
         self._slot_centres = positions - np.array([0.0, 0.0, self.layout.block.height / 2])
         self._slot_block: dict[int, int] = {}
         self._goal_cache: tuple[np.ndarray, np.ndarray, float] | None = None
+        self._goal_kinematics = _GoalKinematics(self.spec_arm)
         self._reset_done = False
 
     # -- Gymnasium API --------------------------------------------------------------------
@@ -445,7 +481,7 @@ class JengaTowerEnv(gym.Env):
         scene = self.scene
         self._q, self._qd = scene.arm.joint_state()
         self._tool_pos, tool_quat = scene.arm.tool_pose()
-        self._tool_yaw = float(block_yaw(tool_quat))
+        self._tool_yaw = _quat_yaw(tool_quat)
         self._positions, self._quats = scene.blocks.poses()
         v, _ = scene.blocks.velocities([self._block])
         self._block_velocity = v[0]
@@ -457,12 +493,12 @@ class JengaTowerEnv(gym.Env):
         c = self.criteria
         pos = self._positions[self._block]
         xy, z, yaw = placement_errors(pos, self._quats[self._block], self._slot_center, self._slot_yaw)
-        moved = np.linalg.norm(self._positions[: self._block] - self._reference, axis=1)
+        moved = _row_norms(self._positions[: self._block] - self._reference)
         disturbance = float(moved.max()) if moved.size else 0.0
         slots = list(self._slot_block)
         if slots:
             tower = [self._slot_block[s] for s in slots]
-            drift = float(np.linalg.norm(self._positions[tower] - self._slot_centres[slots], axis=1).max())
+            drift = float(_row_norms(self._positions[tower] - self._slot_centres[slots]).max())
         else:
             drift = 0.0
         at_rest = float(np.linalg.norm(self._block_velocity)) < c.rest_speed
@@ -541,8 +577,8 @@ class JengaTowerEnv(gym.Env):
         goal = self.scene.arm.goal
         cached = self._goal_cache
         if cached is None or not np.array_equal(cached[0], goal):
-            T = forward_kinematics(goal, self.spec_arm)
-            cached = self._goal_cache = (goal.copy(), T[:3, 3].copy(), frame_yaw(T))
+            position, yaw = self._goal_kinematics.tool_pose(goal)
+            cached = self._goal_cache = (goal.copy(), position, yaw)
         return cached[1], cached[2]
 
     def _reachable_q(self, start: np.ndarray, end: np.ndarray) -> np.ndarray:
@@ -572,24 +608,38 @@ class JengaTowerEnv(gym.Env):
     def _observation(self, settled: bool) -> dict[str, np.ndarray]:
         b = self._block
         pos, quat = self._positions[b], self._quats[b]
-        byaw = float(block_yaw(quat))
+        byaw = _quat_yaw(quat)
         up_z = 1.0 - 2.0 * (quat[0] ** 2 + quat[1] ** 2)
         goal_position, goal_yaw = self._goal_pose()
-        slot_doubled = _doubled(self._slot_yaw)
-        parts = [
-            self._q, self._qd, self.scene.arm.goal,
-            self._tool_pos, (math.cos(self._tool_yaw), math.sin(self._tool_yaw)),
-            goal_position, (math.cos(goal_yaw), math.sin(goal_yaw)),
-            self.scene.suction.state(),
-            pos, _doubled(byaw), (up_z,), self._block_velocity,
-            pos - self._tool_pos, _doubled(byaw - self._tool_yaw),
-            self._slot_center, slot_doubled, self._slot_center - pos,
-            self._tower_top(),
-        ]
-        observation = np.concatenate([np.asarray(x, dtype=np.float64).ravel() for x in parts]).astype(np.float32)
-        achieved = np.concatenate([pos, _doubled(byaw), [float(settled)]]).astype(np.float32)
-        desired = np.concatenate([self._slot_center, slot_doubled, [1.0]]).astype(np.float32)
-        return {"observation": observation, "achieved_goal": achieved, "desired_goal": desired}
+        cos, sin = np.cos, np.sin  # numpy's, as the doubled headings have always been computed
+        slot_doubled = (cos(2 * self._slot_yaw), sin(2 * self._slot_yaw))
+        block_doubled = (cos(2 * byaw), sin(2 * byaw))
+        relative = 2 * (byaw - self._tool_yaw)
+        on, held = self.scene.suction.on, self.scene.suction.held is not None
+        # Filled field by field in float64, then made float32 once (as one concatenation would).
+        observation = np.empty(OBS_SIZE)
+        field = OBSERVATION_SLICES
+        observation[field["joint_angles"]] = self._q
+        observation[field["joint_velocities"]] = self._qd
+        observation[field["joint_goal"]] = self.scene.arm.goal
+        observation[field["tool_position"]] = self._tool_pos
+        observation[field["tool_yaw_cos_sin"]] = (math.cos(self._tool_yaw), math.sin(self._tool_yaw))
+        observation[field["target_tool_position"]] = goal_position
+        observation[field["target_tool_yaw_cos_sin"]] = (math.cos(goal_yaw), math.sin(goal_yaw))
+        observation[field["suction_on_held"]] = (float(on), float(held))
+        observation[field["block_position"]] = pos
+        observation[field["block_yaw_cos_sin_2"]] = block_doubled
+        observation[field["block_up_z"]] = up_z
+        observation[field["block_velocity"]] = self._block_velocity
+        observation[field["block_minus_tool"]] = pos - self._tool_pos
+        observation[field["block_yaw_in_tool_cos_sin_2"]] = (cos(relative), sin(relative))
+        observation[field["slot_position"]] = self._slot_center
+        observation[field["slot_yaw_cos_sin_2"]] = slot_doubled
+        observation[field["slot_minus_block"]] = self._slot_center - pos
+        observation[field["tower_top"]] = self._tower_top()
+        achieved = np.array([*pos.tolist(), *block_doubled, float(settled)], dtype=np.float32)
+        desired = np.array([*self._slot_center.tolist(), *slot_doubled, 1.0], dtype=np.float32)
+        return {"observation": observation.astype(np.float32), "achieved_goal": achieved, "desired_goal": desired}
 
     def _tower_top(self) -> np.ndarray:
         per_layer = self.layout.blocks_per_layer

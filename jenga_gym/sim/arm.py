@@ -4,6 +4,8 @@ jumps at the control rate give acceleration spikes of over 100 m/s^2 at the tool
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pybullet as p
 
@@ -36,6 +38,7 @@ class Arm:
         self._q_min = np.array(self.spec.q_min)
         self._q_max = np.array(self.spec.q_max)
         self._v_max = np.array(self.spec.velocity_limits)
+        self._v_max_list = self._v_max.tolist()
         self._forces = list(self.spec.effort_limits)
         self._gains = [position_gain] * 5
         self._velocity_list = [0.0] * 5
@@ -47,6 +50,9 @@ class Arm:
         self.body = p.loadURDF(self._urdf, (0, 0, 0), useFixedBase=True, physicsClientId=c)
         for j in JOINT_INDICES:
             p.changeDynamics(self.body, j, linearDamping=0.0, angularDamping=0.0, jointDamping=0.05, physicsClientId=c)
+        # Servos never sleep. (Bullet would put the arm to sleep after 2 s still, e.g. in the stand test,
+        # and its sleep timer would then outlive a reset of a kept world.)
+        p.changeDynamics(self.body, -1, activationState=p.ACTIVATION_STATE_DISABLE_SLEEPING, physicsClientId=c)
         self.reset(q)
 
     def reset(self, q: np.ndarray) -> None:
@@ -57,6 +63,13 @@ class Arm:
         self.setpoint_velocity = np.zeros(5)
         self._velocity_list = [0.0] * 5
         self.goal = q.copy()
+
+    def hold(self) -> None:
+        """Wake the arm and command its servos to hold the setpoint still (after a reset, so a kept
+        arm starts an episode exactly as a freshly loaded one)."""
+        p.changeDynamics(self.body, -1, activationState=p.ACTIVATION_STATE_WAKE_UP, physicsClientId=self.world.client)
+        self._velocity_list = [0.0] * 5
+        self.command(self.setpoint.tolist())
 
     def set_goal(self, q_goal: np.ndarray) -> None:
         """Joint angles to move to (rad), clipped to the joint limits."""
@@ -69,23 +82,30 @@ class Arm:
         :return: setpoints for each physics step, n lists of 5
         """
         T = n * dt
-        err = self.goal - self.setpoint
+        # Scalar arithmetic on lists: the same operations as the array form, without numpy's
+        # per-call overhead at 5 elements (the result is the same to the last bit).
+        setpoint, goal = self.setpoint.tolist(), self.goal.tolist()
+        err = [g - s for g, s in zip(goal, setpoint, strict=True)]
         # All joints move together on the line to the goal, so the tool keeps to its path (and
         # stays pointing down) while the servos respect their speed and acceleration limits:
         # the slowest joint sets the pace, which also slows down in time to stop at the goal.
-        abs_err = np.abs(err)
-        duration = max(T, float(np.max(abs_err / self._v_max)),
-                       float(np.max(np.sqrt(2.0 * abs_err / self.max_acceleration))))
-        v_target = err / duration
-        dv = v_target - self.setpoint_velocity
-        worst = float(np.max(np.abs(dv)))
+        abs_err = [abs(e) for e in err]
+        duration = max(T, max(e / v for e, v in zip(abs_err, self._v_max_list, strict=True)),
+                       max(math.sqrt(2.0 * e / self.max_acceleration) for e in abs_err))
+        v_old = self.setpoint_velocity.tolist()
+        dv = [e / duration - v for e, v in zip(err, v_old, strict=True)]
+        worst = max(abs(x) for x in dv)
         limit = self.max_acceleration * T
-        v = self.setpoint_velocity + (dv * (limit / worst) if worst > limit else dv)
-        steps = self.setpoint + np.outer(np.arange(1, n + 1) * dt, v)
-        self.setpoint = steps[-1].copy()
-        self.setpoint_velocity = v
-        self._velocity_list = v.tolist()
-        return steps.tolist()  # lists: PyBullet converts them faster than numpy rows
+        if worst > limit:
+            factor = limit / worst
+            v = [vo + x * factor for vo, x in zip(v_old, dv, strict=True)]
+        else:
+            v = [vo + x for vo, x in zip(v_old, dv, strict=True)]
+        steps = [[s + (k * dt) * vj for s, vj in zip(setpoint, v, strict=True)] for k in range(1, n + 1)]
+        self.setpoint = np.array(steps[-1])
+        self.setpoint_velocity = np.array(v)
+        self._velocity_list = v
+        return steps  # lists: PyBullet converts them faster than numpy rows
 
     def command(self, setpoint: np.ndarray) -> None:
         """Servo targets for the next physics step."""
@@ -99,6 +119,13 @@ class Arm:
         """Measured joint angles (rad) and speeds (rad/s)."""
         states = p.getJointStates(self.body, JOINT_INDICES, physicsClientId=self.world.client)
         return np.array([s[0] for s in states]), np.array([s[1] for s in states])
+
+    def tool_com_pose(self) -> tuple[tuple[float, ...], tuple[float, ...]]:
+        """The tool link's centre-of-mass frame in the world (PyBullet's frame for constraints on
+        the link): position (m) and quaternion (x, y, z, w)."""
+        state = p.getLinkState(self.body, TOOL_LINK_INDEX, computeForwardKinematics=True,
+                               physicsClientId=self.world.client)
+        return state[0], state[1]
 
     def tool_pose(self) -> tuple[np.ndarray, np.ndarray]:
         """Frame {E} in the world: position (m) and quaternion (x, y, z, w)."""

@@ -28,6 +28,29 @@ class PhysicsConfig:
     :param free_air_iterations: solver iterations while the held block is clear (by 2 cm) of
         every other body: only its suction constraint is then in the solver, and it converges in
         a few; ``None`` keeps ``solver_iterations`` throughout.
+    :param free_air_cup_collision: whether the cup collides with the block it holds while that
+        block is in free air (clear by 2 cm of every other body). ``False`` drops the cup-block
+        contact there: the suction constraint alone carries the block (its force in free air is
+        the weight plus the inertial load, below 2 N against the 10 N limit, and the block stays
+        within 5 um and 0.06 deg of its pose in the cup). Near any body, while pressing a block
+        into its support and after a release the contact is always on, so a seal or a push is
+        simulated as before. Trade: none measured; ``True`` keeps the contact throughout.
+    :param sleep_resting_blocks: put every unheld dynamic block to sleep (Bullet deactivation)
+        as soon as the tower has settled (after the reset's settle and once every block rests
+        after a release), instead of letting them stay awake for Bullet's 2 s deactivation time.
+        A sleeping block wakes on contact with anything awake, and every release and the stand
+        test wake every block, so placement, disturbance and collapse are still judged with every
+        block dynamic. Trade: a block resting but nudged by less than the solver notices within
+        2 s may keep still where Bullet would have let it creep; needs ``sleeping``.
+    :param keep_world: keep the PyBullet world and the arm across resets and make only the table and
+        the episode's blocks anew (the blocks in one batched call); the arm's joints, servo command,
+        the suction and the solver settings are reset explicitly. A kept world uses Bullet's simple
+        all-pairs broadphase, which keeps no history, so the same seed gives the same episode
+        whatever ran before, and the reset world equals a fresh environment's. Trade: the all-pairs
+        test costs up to ~8% of a step on a tall tower (none below ~8 layers); a reset costs
+        ~1-4 ms instead of ~12-18 ms. ``False`` builds a fresh world at every reset, with Bullet's
+        default tree broadphase (also deterministic; its episodes differ from a kept world's in
+        the solver's order of contacts, so in the last bits and then chaotically, not in quality).
     :param sleeping: let resting blocks fall asleep (Bullet deactivation); contact wakes them.
     :param gravity: (m/s^2)
     """
@@ -38,6 +61,9 @@ class PhysicsConfig:
     block_friction: float = 0.7
     dynamic_layers: int | None = 2
     free_air_iterations: int | None = 10
+    free_air_cup_collision: bool = False
+    sleep_resting_blocks: bool = True
+    keep_world: bool = True
     sleeping: bool = True
     gravity: float = 9.81
 
@@ -59,6 +85,12 @@ class PhysicsConfig:
                 isinstance(self.free_air_iterations, int) and 1 <= self.free_air_iterations <= 500):
             raise ValueError(
                 f"free_air_iterations must be None or an int in [1, 500], got {self.free_air_iterations!r}")
+        for name in ("free_air_cup_collision", "sleep_resting_blocks", "keep_world", "sleeping"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")
+        if self.sleep_resting_blocks and not self.sleeping:
+            raise ValueError("sleep_resting_blocks=True needs sleeping=True (a block that may not sleep cannot be "
+                             "put to sleep)")
         if not (math.isfinite(self.gravity) and 0.0 <= self.gravity <= 20.0):
             raise ValueError(f"gravity must be in [0, 20] m/s^2, got {self.gravity!r}")
 
@@ -74,12 +106,16 @@ class PhysicsConfig:
 
     @classmethod
     def preset(cls, name: str) -> PhysicsConfig:
-        """Named fidelity presets: ``"fast"`` (default), ``"full"`` (no freezing), ``"precise"``
-        (1/1000 s, no freezing: a perfect tower drifts 0.29 mm in 10 s instead of 0.75 mm)."""
+        """Named fidelity presets: ``"fast"`` (default, every shortcut), ``"full"`` (no shortcut:
+        every block dynamic, the full iterations, the cup colliding with its block throughout, no
+        explicit sleep), ``"precise"`` (``"full"`` at 1/1000 s: a perfect tower drifts 0.29 mm in
+        10 s instead of 0.75 mm). ``keep_world`` is on in all three: it changes no episode."""
+        no_shortcut = dict(dynamic_layers=None, free_air_iterations=None, free_air_cup_collision=True,
+                           sleep_resting_blocks=False)
         presets = {
             "fast": cls(),
-            "full": cls(dynamic_layers=None, free_air_iterations=None),
-            "precise": cls(time_step=1.0 / 1000.0, solver_iterations=50, dynamic_layers=None, free_air_iterations=None),
+            "full": cls(**no_shortcut),
+            "precise": cls(time_step=1.0 / 1000.0, solver_iterations=50, **no_shortcut),
         }
         if name not in presets:
             raise ValueError(f"physics preset must be one of {sorted(presets)}, got {name!r}")

@@ -73,7 +73,9 @@ class JengaScene:
     Freezing (``PhysicsConfig.dynamic_layers``): while a block is handled, tower blocks more than
     ``dynamic_layers`` layers below the top are static. Each release wakes the whole tower, which
     then stays dynamic until every block rests, so whatever the release did is simulated with
-    every block in the solver.
+    every block in the solver. Once it rests, the blocks left dynamic are put to sleep
+    (``PhysicsConfig.sleep_resting_blocks``) until contact, the next release or the stand test
+    wakes them.
 
     :param spec: the arm
     :param layout: the tower
@@ -104,19 +106,40 @@ class JengaScene:
 
     # -- episode set-up -------------------------------------------------------------------
     def reset(self, rng: np.random.Generator, built_blocks: int, arm_q: np.ndarray) -> None:
-        """A fresh world: the arm at ``arm_q``, the first ``built_blocks`` slots of the tower
-        filled (with sub-millimetre seeded noise) and settled."""
+        """The world of a new episode: the arm at rest at ``arm_q``, the first ``built_blocks``
+        slots of the tower filled (with sub-millimetre seeded noise) and settled.
+
+        With ``PhysicsConfig.keep_world`` the world and the arm are made once and kept: every block
+        and the table are removed (last first), the table and the tower's blocks (in one batched
+        call) made anew, and the arm's joints, servo command, suction and solver settings reset.
+        Otherwise (and at the first reset) the world is made fresh. Either way the world is the
+        same for the same arguments, whatever ran before.
+        """
         if not 0 <= built_blocks <= self.layout.n_blocks:
             raise ValueError(f"built_blocks must be in [0, {self.layout.n_blocks}], got {built_blocks}")
-        self.world.reset()
-        self.blocks.clear()
-        self.suction.reset()
+        self.suction.reset()  # first: its constraint and cup filter refer to a block of the old world
+        if self.physics.keep_world and self.arm.body >= 0:
+            self.blocks.remove_all()
+            # The table too: its contact caches with the arm would outlive the episode, and the
+            # order of the world's contact manifolds (which the solver follows) with them.
+            self.world.remove_table()
+            self.world.restart()
+            self.arm.reset(arm_q)
+        else:
+            self.world.reset()
+            self.blocks.clear()
+            self.arm.load(arm_q)
+        self.world.add_table()  # after the arm in both cases: the same order of bodies
+        self.arm.hold()
         self.tower_blocks = set(range(built_blocks))
-        self.arm.load(arm_q)
-        for slot in range(built_blocks):
+        centres = np.zeros((built_blocks, 3))
+        yaws = np.zeros(built_blocks)
+        for slot in range(built_blocks):  # the random draws in the order of the slots
             centre, yaw = self.layout.block_center(*self.layout.slot_of(slot))
             centre[:2] += rng.uniform(-_BUILT_NOISE_XY, _BUILT_NOISE_XY, size=2)
-            self.blocks.spawn(centre, yaw + rng.uniform(-_BUILT_NOISE_YAW, _BUILT_NOISE_YAW))
+            centres[slot] = centre
+            yaws[slot] = yaw + rng.uniform(-_BUILT_NOISE_YAW, _BUILT_NOISE_YAW)
+        self.blocks.spawn_many(centres, yaws)
         # Freeze first: the layers that will be frozen anyway need not settle.
         self._freeze_settled()
         for _ in range(max(1, round(_SETTLE_TIME / self.physics.time_step))):
@@ -124,6 +147,7 @@ class JengaScene:
         self.world.sim_time = 0.0
         self.settling = False
         self._freeze_settled()
+        self._sleep_resting()
 
     def present_block(self, rng: np.random.Generator) -> int:
         """The feeder puts the next block on the table. :return: its index"""
@@ -152,39 +176,47 @@ class JengaScene:
             self._wake_tower()
         cfg = self.physics
         self._choose_solver_iterations()
-        setpoints = self.arm.plan_substeps(cfg.substeps, cfg.time_step)
-        for setpoint in setpoints:
-            self.arm.command(setpoint)
-            self.world.step()
-            if self.suction.on and self.suction.held is None:
-                touched = self.suction.touched_block()
+        arm, world, suction = self.arm, self.world, self.suction
+        command, physics_step = arm.command, world.step
+        for setpoint in arm.plan_substeps(cfg.substeps, cfg.time_step):
+            command(setpoint)
+            physics_step()
+            if suction.on and suction.held is None:
+                touched = suction.touched_block()
                 if touched is not None:
                     if touched in self.blocks.frozen:
                         self._wake_tower()  # a frozen block cannot be held: the whole tower joins in
-                    self.suction.attach(touched)
+                    suction.attach(touched)
         if self.settling and self.all_at_rest():
             self.settling = False
             self._freeze_settled()
+            self._sleep_resting()
 
     def _choose_solver_iterations(self) -> None:
-        """Fewer solver iterations while the held block is in free air.
+        """Fewer solver iterations, and no cup-block contact, while the held block is in free air.
 
         The iterations are there for the stack's contacts; a block carried clear of everything
         only has its suction constraint in the solver, which converges in a few. Anything within
         ``_FREE_AIR_MARGIN`` of the held block (a neighbour, the tower, the table) brings the full
-        count back before contact can happen within the step.
+        count, and the cup's contact with the block (``PhysicsConfig.free_air_cup_collision``),
+        back before contact can happen within the step.
         """
         cfg = self.physics
         want = cfg.solver_iterations
         held = self.suction.held
-        if cfg.free_air_iterations is not None and held is not None:
-            if not self.world.bodies_near(self.blocks.bodies[held], _FREE_AIR_MARGIN, ignore=(self.arm.body,)):
-                want = min(cfg.free_air_iterations, want)
+        free_air = False
+        if held is not None and (cfg.free_air_iterations is not None or not cfg.free_air_cup_collision):
+            free_air = not self.world.bodies_near(self.blocks.bodies[held], _FREE_AIR_MARGIN, ignore=(self.arm.body,))
+        if free_air and cfg.free_air_iterations is not None:
+            want = min(cfg.free_air_iterations, want)
         self.world.set_solver_iterations(want)
+        if held is not None and not cfg.free_air_cup_collision:
+            self.suction.set_cup_collision(not free_air)
 
     def stand(self, duration: float) -> None:
-        """Let everything run for ``duration`` s with every block dynamic, the arm holding still."""
+        """Let everything run for ``duration`` s with every block dynamic and awake, the arm holding still."""
         self._wake_tower()
+        self.world.set_solver_iterations(self.physics.solver_iterations)
         setpoint = self.arm.setpoint
         self.arm.setpoint_velocity = np.zeros(5)
         for _ in range(round(duration / self.physics.time_step)):
@@ -204,9 +236,19 @@ class JengaScene:
         self.tower_blocks.add(index)
 
     def _wake_tower(self) -> None:
+        """Every block dynamic and awake (frozen or asleep, by Bullet or by ``_sleep_resting``)."""
         if self.blocks.frozen:
             self.blocks.unfreeze_all()
+        self.blocks.wake()
         self.settling = True
+
+    def _sleep_resting(self) -> None:
+        """Put every unheld dynamic block to sleep once the tower has settled
+        (``PhysicsConfig.sleep_resting_blocks``); contact with anything awake wakes them."""
+        if not self.physics.sleep_resting_blocks:
+            return
+        held, frozen = self.suction.held, self.blocks.frozen
+        self.blocks.sleep([i for i in range(len(self.blocks)) if i != held and i not in frozen])
 
     def _freeze_settled(self) -> None:
         """Freeze the tower's blocks more than ``dynamic_layers`` layers below its top."""

@@ -56,9 +56,16 @@ class World:
         self.table = -1
 
     def reset(self) -> None:
-        """Empty the world and set it up again: a fresh world makes episodes reproducible."""
+        """Empty the world and set up its physics again (the table comes with :meth:`add_table`)."""
         c = self.client
-        p.resetSimulation(physicsClientId=c)
+        # A world kept across resets (PhysicsConfig.keep_world) uses the simple (all-pairs)
+        # broadphase, which keeps no history: it drops a pair as soon as two boxes part, and a
+        # removed body's slot goes to the next one made. Bullet's default tree broadphase drops
+        # stale pairs a few per step from a cursor that outlives the bodies, so a kept world
+        # drifted in the last bits after long episodes. The all-pairs test costs up to ~8% of a
+        # step with a tall tower, so a world made fresh at every reset keeps the tree.
+        flags = p.RESET_USE_SIMPLE_BROADPHASE if self.physics.keep_world else 0
+        p.resetSimulation(flags, physicsClientId=c)
         cfg = self.physics
         p.setPhysicsEngineParameter(
             fixedTimeStep=cfg.time_step,
@@ -69,14 +76,34 @@ class World:
         )
         self._solver_iterations = cfg.solver_iterations
         p.setGravity(0, 0, -cfg.gravity, physicsClientId=c)
-        shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=TABLE_HALF_EXTENTS, physicsClientId=c)
-        visual = p.createVisualShape(
-            p.GEOM_BOX, halfExtents=TABLE_HALF_EXTENTS, rgbaColor=(0.55, 0.6, 0.65, 1), physicsClientId=c
+        self._table_shapes = (
+            p.createCollisionShape(p.GEOM_BOX, halfExtents=TABLE_HALF_EXTENTS, physicsClientId=c),
+            p.createVisualShape(p.GEOM_BOX, halfExtents=TABLE_HALF_EXTENTS, rgbaColor=(0.55, 0.6, 0.65, 1),
+                                physicsClientId=c),
         )
+        self.table = -1
+        self.sim_time = 0.0
+
+    def add_table(self) -> None:
+        """Put the table in (its top is z = 0)."""
+        c = self.client
         self.table = p.createMultiBody(
-            0, shape, visual, basePosition=(0, 0.1, -TABLE_HALF_EXTENTS[2]), physicsClientId=c
+            0, *self._table_shapes, basePosition=(0, 0.1, -TABLE_HALF_EXTENTS[2]), physicsClientId=c
         )
-        p.changeDynamics(self.table, -1, lateralFriction=cfg.block_friction, restitution=0.0, physicsClientId=c)
+        p.changeDynamics(self.table, -1, lateralFriction=self.physics.block_friction, restitution=0.0,
+                         physicsClientId=c)
+
+    def remove_table(self) -> None:
+        """Take the table out, and with it every contact cache it had with the arm (a kept world
+        then starts from the same state as a fresh one)."""
+        if self.table >= 0:
+            p.removeBody(self.table, physicsClientId=self.client)
+            self.table = -1
+
+    def restart(self) -> None:
+        """A kept world's clock and solver settings back to their start (the bodies stay)."""
+        p.setPhysicsEngineParameter(numSolverIterations=self.physics.solver_iterations, physicsClientId=self.client)
+        self._solver_iterations = self.physics.solver_iterations
         self.sim_time = 0.0
 
     def set_solver_iterations(self, iterations: int) -> None:

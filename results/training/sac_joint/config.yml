@@ -1,0 +1,51 @@
+algo: sac
+env: JengaTower-v0
+env_kwargs:
+  action_mode: joint
+  blocks_per_episode: 1
+  start_layers: random
+  reward_type: sparse
+hyperparams:
+  n_timesteps: 20000
+  env_kwargs:
+    action_mode: joint
+    blocks_per_episode: 1
+    start_layers: random
+    reward_type: sparse
+  policy: MultiInputPolicy
+  demos: &id001
+    path: out/demos/dart_joint_3blocks
+    episodes: 300
+    noise: 0.5
+    suction_flip: 0.02
+    seed: 100000
+    env_kwargs:
+      blocks_per_episode: 3
+  pretrain_epochs: 40
+  buffer_size: 300000
+  batch_size: 256
+  gamma: 0.95
+  tau: 0.05
+  learning_rate: 3.0e-05
+  learning_starts: 0
+  ent_coef: auto_0.01
+  replay_buffer_class: HerReplayBuffer
+  replay_buffer_kwargs:
+    n_sampled_goal: 4
+    goal_selection_strategy: future
+  policy_kwargs:
+    net_arch:
+    - 256
+    - 256
+    - 256
+    features_extractor_class: agents.features.JengaFeatures
+  hold_actor_steps: 5000
+  bc_steps: 4
+n_timesteps: 20000
+n_envs: 1
+seed: 0
+demos: *id001
+pretrain_epochs: 40
+eval_episodes: 20
+command: train.py --algo sac -conf hyperparams/sac_joint.yml -f logs_joint --no-progress
+  --final-eval-episodes 0
