@@ -313,7 +313,10 @@ def ray_map(fn: Callable[[T], R], items: Iterable[T], address: str | None = None
         raise ValueError(f"max_retries must be an int >= 0, got {max_retries!r}")
     results: list = [None] * len(items)
     errors: dict[int, BaseException] = {}
-    bar = tqdm(total=len(items), desc=desc, disable=not progress, file=sys.stderr, dynamic_ncols=True)
+    def new_bar():
+        return tqdm(total=len(items), desc=desc, disable=not progress, file=sys.stderr, dynamic_ncols=True)
+
+    bar = None
 
     def finished(index: int, value) -> None:
         results[index] = value
@@ -323,6 +326,7 @@ def ray_map(fn: Callable[[T], R], items: Iterable[T], address: str | None = None
 
     try:
         if address is None:
+            bar = new_bar()
             for index, item in enumerate(items):
                 try:
                     value = fn(item)
@@ -333,9 +337,11 @@ def ray_map(fn: Callable[[T], R], items: Iterable[T], address: str | None = None
                 finished(index, value)
         elif items:
             with ray_runtime(address, connect_timeout):
+                bar = new_bar()  # once connected: an unreachable address fails before any bar is drawn
                 _map_on_ray(fn, items, cpus, max_retries, finished, errors, bar, cancel_grace)
     finally:
-        bar.close()
+        if bar is not None:
+            bar.close()
     if errors:
         raise TaskError(errors, results, items)
     return results
