@@ -37,6 +37,7 @@ import yaml
 
 import jenga_gym  # noqa: F401  (registers JengaTower-v0, in subprocess workers too)
 from agents.cli import EnvKwargsAction, atomic_write
+from agents.distributed import add_ray_argument
 from agents.policies import ALGOS, algo_class
 from agents.runs import (
     CONFIG,
@@ -132,6 +133,8 @@ class TrainConfig:
     :param final_eval_episodes: episodes of the closing comparison with the scripted expert (0: none)
     :param eval_seed: first seed of the closing comparison
     :param progress: show progress bars
+    :param ray_address: record missing demonstrations with their attempts as Ray tasks
+        (:mod:`agents.distributed`; None: in this process)
     :param resume: the run folder this session continues (None: a new run)
     :param run_id: a new run's number N in ``<log_folder>/<algo>/<env>_N`` (None: the next free one)
     """
@@ -153,6 +156,7 @@ class TrainConfig:
     final_eval_episodes: int = 100
     eval_seed: int = 0
     progress: bool = True
+    ray_address: str | None = None
     resume: Path | None = None
     run_id: int | None = None
 
@@ -187,7 +191,7 @@ class TrainConfig:
         """
         session = {"log_folder": Path(args.log_folder), "eval_freq": args.eval_freq, "save_freq": args.save_freq,
                    "final_eval_episodes": args.final_eval_episodes, "eval_seed": args.eval_seed,
-                   "progress": not args.no_progress}
+                   "progress": not args.no_progress, "ray_address": args.ray_address}
         if args.resume:
             if args.run_id is not None:
                 raise ValueError("--run-id names a new run; --resume continues an existing one: give one of them")
@@ -305,11 +309,11 @@ def make_env(env_id: str, env_kwargs: dict, n_envs: int, seed: int):
                         vec_env_cls=SubprocVecEnv if n_envs > 1 else DummyVecEnv)
 
 
-def _load_or_record_demos(spec: str | dict, env_kwargs: dict) -> list:
+def _load_or_record_demos(spec: str | dict, env_kwargs: dict, ray_address: str | None = None) -> list:
     """The demonstration episodes of ``spec``: a dataset path, or (from the YAML) ``{path: ...,
     episodes: N, noise: S, suction_flip: P, seed: K, env_kwargs: {...}}``, the dataset recorded
     first with those settings (every episode kept, DART noise; ``env_kwargs`` over the
-    training's) when the path does not exist yet."""
+    training's) when the path does not exist yet, its attempts on Ray when ``ray_address`` is given."""
     # Minari and the recorder (PyBullet, the expert) only when demonstrations are used.
     from agents.dataset import load_demos
     from agents.recording import record_demos
@@ -319,7 +323,8 @@ def _load_or_record_demos(spec: str | dict, env_kwargs: dict) -> list:
         record = {k: spec[k] for k in ("noise", "suction_flip", "seed") if k in spec}
         record_env = {**env_kwargs, **spec.get("env_kwargs", {})}
         print(f"recording {spec['episodes']} expert episodes into {path} ({record}, env {record_env})", flush=True)
-        rec = record_demos(int(spec["episodes"]), record_env, only_success=False, path_or_id=path, **record)
+        rec = record_demos(int(spec["episodes"]), record_env, only_success=False, path_or_id=path,
+                           ray_address=ray_address, **record)
         print(f"recorded {rec.transitions} transitions, {rec.success_rate:.0%} of the episodes successful", flush=True)
     demos = load_demos(path)
     print(f"demonstrations: {len(demos)} episodes from {path}", flush=True)
@@ -401,7 +406,7 @@ class Experiment:
         from agents.dataset import to_transitions  # Minari: only with demonstrations
 
         start = time.perf_counter()
-        demos = _load_or_record_demos(config.demos, config.env_kwargs)
+        demos = _load_or_record_demos(config.demos, config.env_kwargs, config.ray_address)
         data = to_transitions(demos)  # once, for the cloning and the anchor
         if not config.resume:
             self._seed_and_clone(demos, data)
@@ -570,6 +575,7 @@ def build_parser() -> argparse.ArgumentParser:
                         help="episodes of the closing comparison with the scripted expert (0: skip)")
     parser.add_argument("--eval-seed", type=int, default=0, help="first seed of the closing comparison")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_ray_argument(parser, "the first-use recording of the demonstrations (the YAML's demos entry)")
     return parser
 
 

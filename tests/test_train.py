@@ -325,11 +325,12 @@ def test_demos_seed_the_buffer_and_pretrain(demos, tmp_path, yamls, capsys):
         env.close()
 
 
-def test_demos_of_the_yaml_are_recorded_when_missing(tmp_path, capsys):
+@pytest.mark.parametrize("ray", [[], ["--ray-address", "local:1"]], ids=["serial", "ray"])
+def test_demos_of_the_yaml_are_recorded_when_missing(ray, tmp_path, capsys):
     path = tmp_path / "dart"
     spec = {"path": str(path), "episodes": 1, "noise": 0.3, "suction_flip": 0.02, "seed": 3}
     conf = _write_yaml(tmp_path / "sac.yml", _tiny_hyperparams("sac", demos=spec, pretrain_epochs=1))
-    train_from_argv(_args("sac", tmp_path, conf, 60))
+    train_from_argv(_args("sac", tmp_path, conf, 60, *ray))
     out = capsys.readouterr().out
     assert f"recording 1 expert episodes into {path}" in out and "replay buffer seeded with 40" in out
     from agents.dataset import load_demos
