@@ -72,7 +72,7 @@ def curves_figure(groups: dict[str, list[tuple[np.ndarray, np.ndarray]]], expert
     :param seed: of the bootstrap
     :return: the figure (each multi-seed band's ``gid`` is ``band:<label>``)
     """
-    from jenga_gym.plots import plot_learning_curve
+    from jenga_gym.plots import plot_learning_curve  # matplotlib: after the arguments are checked
 
     singles = {label: runs[0] for label, runs in groups.items() if len(runs) == 1}
     fig = plot_learning_curve(singles, expert_rate, title)

@@ -40,6 +40,7 @@ second to import and is only needed when ``--ray-address`` is given.
 from __future__ import annotations
 
 import argparse
+import logging
 import os
 import re
 import socket
@@ -48,6 +49,8 @@ from collections.abc import Callable, Iterable, Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, TypeVar
+
+from tqdm import tqdm
 
 __all__ = ["LOCAL", "AUTO", "RayConnectionError", "TaskError", "check_ray_address", "parse_ray_address",
            "add_ray_argument", "ray_runtime", "ray_map"]
@@ -220,7 +223,6 @@ def ray_runtime(address: str, connect_timeout: float = DEFAULT_CONNECT_TIMEOUT) 
     :raise RayConnectionError: the cluster cannot be reached or refuses this driver
     :raise RuntimeError: this function already runs a runtime of another address in this process
     """
-    import logging
 
     import ray  # here, not at module import: heavy, and only needed with --ray-address
 
@@ -267,7 +269,7 @@ def _run_in_worker(fn: Callable[[T], R], item: T) -> R:
 
 def _check_capacity(num_cpus: float) -> None:
     """A task that asks for more CPUs than any node has would wait forever in Ray's queue."""
-    import ray
+    import ray  # heavy (~1 s, many modules): only when work goes to Ray
 
     largest = max((node.get("Resources", {}).get("CPU", 0.0) for node in ray.nodes() if node.get("Alive")),
                   default=0.0)
@@ -302,7 +304,6 @@ def ray_map(fn: Callable[[T], R], items: Iterable[T], address: str | None = None
     :raise TaskError: after every other task has finished, when some raised (``.results`` has the rest)
     :raise RayConnectionError: no Ray runtime at ``address``
     """
-    from tqdm import tqdm
 
     items = list(items)
     cpus = [float(num_cpus(item) if callable(num_cpus) else num_cpus) for item in items]
@@ -349,7 +350,7 @@ def ray_map(fn: Callable[[T], R], items: Iterable[T], address: str | None = None
 
 def _map_on_ray(fn, items: list, cpus: list[float], max_retries: int, finished: Callable[[int, Any], None],
                 errors: dict[int, BaseException], bar, cancel_grace: float) -> None:
-    import ray
+    import ray  # heavy (~1 s, many modules): only when work goes to Ray
 
     _check_capacity(max(cpus))
     # No runtime_env for the thread variables: a second worker pool would cost seconds per worker.

@@ -26,9 +26,12 @@ from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
+from rich.console import Console
+from rich.table import Table
+from tqdm import tqdm
 
 from agents.cli import EnvKwargsAction, atomic_write
-from agents.distributed import RayConnectionError, TaskError, add_ray_argument
+from agents.distributed import RayConnectionError, TaskError, add_ray_argument, ray_map
 from agents.policies import ALGOS, RandomPolicy, load_policy
 from agents.rollout import EpisodeResult, episode_options, run_episode
 from agents.video import make_video_env, record_video
@@ -93,7 +96,6 @@ def evaluate(policies: list[str], env_kwargs: dict | None = None, episodes: int 
              for spec in policies for i in range(episodes)]
     results: dict[str, list[EpisodeResult]] = {spec: [] for spec in policies}
     if ray_address is not None:
-        from agents.distributed import ray_map
 
         for r in ray_map(_worker_episode, tasks, ray_address, desc="episodes", progress=progress):
             results[r.policy].append(r)
@@ -128,8 +130,6 @@ def _check_policies(policies: list[str], env_id: str, env_kwargs: dict, algo: st
 
 
 def _progress(total: int, enabled: bool):
-    from tqdm import tqdm
-
     return tqdm(total=total, desc="episodes", unit="ep", disable=not enabled, file=sys.stderr)
 
 
@@ -203,9 +203,6 @@ def markdown_table(summary: dict[str, dict]) -> str:
 
 
 def print_table(summary: dict[str, dict], title: str = "") -> None:
-    from rich.console import Console
-    from rich.table import Table
-
     table = Table(title=title or None)
     for column, _ in _COLUMNS:
         table.add_column(column, justify="left" if column == "policy" else "right")
@@ -230,7 +227,7 @@ def write_outputs(summary: dict[str, dict], results: dict[str, list[EpisodeResul
 
 
 def _bar_chart(summary: dict[str, dict], path: Path) -> None:
-    from matplotlib.figure import Figure
+    from matplotlib.figure import Figure  # matplotlib only when a chart is written
 
     names = list(summary)
     fig = Figure(figsize=(max(4.0, 1.6 * len(names) + 2), 3.6), dpi=100)

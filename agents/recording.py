@@ -39,9 +39,14 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
+from minari.data_collector import EpisodeBuffer
+from tqdm import tqdm
 
+import jenga_gym  # noqa: F401  (registers the environment)
 from agents.dataset import INFO_KEYS, check_destination, write_dataset
+from agents.distributed import check_ray_address, ray_map, ray_runtime
 from agents.rollout import episode_options, run_episode
+from agents.scripted import ScriptedExpert
 
 __all__ = ["DEFAULT_OUTPUT", "NoisyPolicy", "Recording", "record_demos"]
 
@@ -130,7 +135,6 @@ class _Recorder(gym.Wrapper):
 
     def buffer(self, episode_id: int, seed: int, options: dict | None):
         """The current episode as a Minari ``EpisodeBuffer`` (the arrays of :mod:`agents.dataset`)."""
-        from minari.data_collector import EpisodeBuffer
 
         def info_value(info: dict, key: str):
             value = info[key]
@@ -181,7 +185,6 @@ _WORKER: dict = {}  # a Ray worker's environment and expert, reused across its a
 def _record_attempt(task: tuple[_AttemptSpec, int]) -> tuple[bool, Any]:
     """One attempt as a Ray task. :return: (success, its ``EpisodeBuffer`` without an id, or None when it
     is not kept)"""
-    from agents.scripted import ScriptedExpert
 
     spec, index = task
     key = (spec.env_id, json.dumps(spec.env_kwargs, sort_keys=True, default=repr))
@@ -202,7 +205,6 @@ def _record_attempt(task: tuple[_AttemptSpec, int]) -> tuple[bool, Any]:
 
 def _record_on_ray(spec: _AttemptSpec, n_episodes: int, attempts_cap: int, address: str, progress: bool):
     """The attempts as Ray tasks, in batches (module docstring). :return: (buffers, seeds, attempts, successes)"""
-    from agents.distributed import ray_map, ray_runtime
 
     buffers, seeds, attempts, successes = [], [], 0, 0
     with ray_runtime(address):  # one runtime for every batch
@@ -255,11 +257,6 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
     :return: what was written
     :raise agents.distributed.TaskError: with ``ray_address``, an attempt raised (nothing is written)
     """
-    from tqdm import tqdm
-
-    import jenga_gym  # noqa: F401  (registers the environment)
-    from agents.scripted import ScriptedExpert
-
     if isinstance(n_episodes, bool) or not isinstance(n_episodes, (int, np.integer)) or n_episodes < 1:
         raise ValueError(f"n_episodes must be an int >= 1, got {n_episodes!r}")
     env_kwargs = dict(env_kwargs or {})
@@ -272,7 +269,6 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
     if attempts_cap < n_episodes:
         raise ValueError(f"max_attempts ({max_attempts}) must be >= n_episodes ({n_episodes})")
     if ray_address is not None:
-        from agents.distributed import check_ray_address
 
         ray_address = check_ray_address(ray_address)
     check_destination(path_or_id, root, overwrite)

@@ -58,7 +58,10 @@ import numpy as np
 import yaml
 
 from agents.cli import atomic_write
-from agents.distributed import TaskError, add_ray_argument, ray_map
+from agents.distributed import RayConnectionError, TaskError, add_ray_argument, ray_map, ray_runtime
+from agents.policies import ALGOS
+from agents.training import build_parser as build_train_parser
+from agents.training import load_hyperparams
 from jenga_gym.stats import DEFAULT_REPS, seed_curve_band, seed_interval_estimates
 
 __all__ = ["RunSpec", "DemoJob", "run_id", "run_folder", "run_state", "plan_sweep", "train_one", "record_demos_job",
@@ -205,7 +208,7 @@ def _lock(spec: RunSpec):
     path.parent.mkdir(parents=True, exist_ok=True)
     handle = open(path, "a")
     try:
-        import fcntl
+        import fcntl  # POSIX only: the lock is skipped where it is missing
 
         fcntl.flock(handle.fileno(), fcntl.LOCK_EX)
     except ImportError:  # no fcntl (Windows): one sweep per folder at a time is then up to the user
@@ -345,9 +348,7 @@ def _normalised(value):
 
 
 def _train_parser() -> argparse.ArgumentParser:
-    from agents.training import build_parser  # the training stack (torch, SB3) is only needed from here on
-
-    return build_parser()
+    return build_train_parser()
 
 
 def _is_own_flag(arg: str) -> bool:
@@ -374,9 +375,6 @@ def plan_sweep(algos: Sequence[str], seeds: Sequence[int], log_folder: str | Pat
     :param cwd: working directory of the runs (default this process's)
     :raise SweepError: anything that would make a run fail or contradict an earlier one
     """
-    from agents.policies import ALGOS
-    from agents.training import load_hyperparams
-
     algos, seeds, train_args = list(algos), [int(s) for s in seeds], list(train_args)
     if not algos:
         raise SweepError("give at least one --algo")
@@ -464,8 +462,6 @@ def run_sweep(runs: list[RunSpec], demo_jobs: list[DemoJob], address: str | None
     :return: one result of :func:`train_one` per run (a run whose task failed: ``action`` "failed")
     :raise TaskError: a recording failed (no run started)
     """
-    from agents.distributed import ray_runtime
-
     def report(index: int, result: dict) -> None:
         verdict = "ok" if result["returncode"] == 0 else f"FAILED (exit {result['returncode']}, see {result['log']})"
         print(f"{result['algo']} seed {result['seed']}: {result['action']}, {result['wall_seconds']:.0f} s, "
@@ -661,7 +657,7 @@ def _markdown(groups: dict[str, list[dict]], aggregates: dict, reps: int) -> str
 
 
 def _figure(groups: dict[str, list[dict]], aggregates: dict, bands: dict, envs: list[str]):
-    from matplotlib.figure import Figure
+    from matplotlib.figure import Figure  # matplotlib only when the summary's figure is drawn
 
     fig = Figure(figsize=(11, 4.2))
     curves_ax, final_ax = fig.subplots(1, 2, gridspec_kw={"width_ratios": [2.2, 1]})
@@ -714,7 +710,6 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="python -m agents.sweep", allow_abbrev=False,
                                      description=__doc__.splitlines()[0],
                                      epilog="Any other flag is train.py's and goes to every run.")
-    from agents.policies import ALGOS
 
     parser.add_argument("--algo", action="append", default=[], choices=list(ALGOS),
                         help="an algorithm (repeat for several)")
@@ -735,7 +730,6 @@ def main(argv: list[str] | None = None) -> int:
 
     :return: 0, or 1 when a run did not finish (usage errors exit 2, Ctrl-C 130)
     """
-    from agents.distributed import RayConnectionError
 
     parser = build_parser()
     args, train_args = parser.parse_known_args(argv)

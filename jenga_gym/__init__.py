@@ -13,7 +13,7 @@ ENV_ID = "JengaTower-v0"  # the environment's Gymnasium id
 
 def register_envs() -> None:
     """Register ``ENV_ID`` with Gymnasium (once; a second call does nothing)."""
-    import gymnasium
+    import gymnasium  # here: `import jenga_gym` alone (kinematics, tower) stays free of Gymnasium
 
     if ENV_ID not in gymnasium.registry:
         # No fixed TimeLimit: the environment truncates itself after steps_per_block (200 by
