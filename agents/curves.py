@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from agents.cli import atomic_write
+from agents.runs import read_evaluations
 from jenga_gym.stats import DEFAULT_REPS, seed_curve_band
 
 __all__ = ["load_curve", "expand_runs", "curves_figure", "main"]
@@ -36,8 +37,8 @@ def load_curve(run: str | Path) -> tuple[np.ndarray, np.ndarray]:
     path = path / "evaluations.npz" if path.is_dir() else path
     if not path.is_file():
         raise FileNotFoundError(f"no evaluations.npz at {str(run)!r}: give a run folder of train.py")
-    with np.load(path) as data:
-        return data["timesteps"], data["successes"]
+    steps, successes = read_evaluations(path.parent)
+    return np.asarray(steps), np.asarray(successes)
 
 
 def expand_runs(spec: str) -> list[str]:

@@ -47,6 +47,7 @@ from agents.dataset import INFO_KEYS, check_destination, write_dataset
 from agents.distributed import check_ray_address, ray_map, ray_runtime
 from agents.rollout import episode_options, run_episode
 from agents.scripted import ScriptedExpert
+from jenga_gym import ENV_ID
 
 __all__ = ["DEFAULT_OUTPUT", "NoisyPolicy", "Recording", "record_demos"]
 
@@ -229,7 +230,7 @@ def _record_on_ray(spec: _AttemptSpec, n_episodes: int, attempts_cap: int, addre
 def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0, action_mode: str | None = None,
                  only_success: bool = True, path_or_id: str | os.PathLike = DEFAULT_OUTPUT, progress: bool = True, *,
                  root: str | os.PathLike | None = None, max_attempts: int | None = None, overwrite: bool = False,
-                 policy=None, env_id: str = "JengaTower-v0", noise: float = 0.0,
+                 policy=None, env_id: str = ENV_ID, noise: float = 0.0,
                  suction_flip: float = 0.0, ray_address: str | None = None) -> Recording:
     """Record ``n_episodes`` episodes of the scripted expert (or ``policy``) as a Minari dataset.
 

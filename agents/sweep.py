@@ -60,8 +60,10 @@ import yaml
 from agents.cli import atomic_write
 from agents.distributed import RayConnectionError, TaskError, add_ray_argument, ray_map, ray_runtime
 from agents.policies import ALGOS
+from agents.runs import CONFIG, PROGRESS, model_file, read_evaluations, write_yaml
 from agents.training import build_parser as build_train_parser
 from agents.training import load_hyperparams
+from jenga_gym import ENV_ID
 from jenga_gym.stats import DEFAULT_REPS, seed_curve_band, seed_interval_estimates
 
 __all__ = ["RunSpec", "DemoJob", "run_id", "run_folder", "run_state", "plan_sweep", "train_one", "record_demos_job",
@@ -102,7 +104,7 @@ def _read_yaml(path: Path) -> dict:
 
 def _steps_done(folder: Path) -> int:
     """Steps of the last saved model (``progress.yml``, else ``timing.yml``), 0 if none."""
-    for name in ("progress.yml", "timing.yml"):
+    for name in (PROGRESS, "timing.yml"):
         steps = _read_yaml(folder / name).get("num_timesteps")
         if steps is not None:
             return int(steps)
@@ -117,10 +119,10 @@ def run_state(folder: Path, env_id: str, target_steps: int | None = None, final_
     :return: ``"missing"`` (no ``config.yml``), ``"unstarted"`` (a config but no model to continue),
         ``"partial"`` (a model short of the target, or no closing comparison yet) or ``"finished"``
     """
-    config = _read_yaml(folder / "config.yml")
+    config = _read_yaml(folder / CONFIG)
     if not config:
         return "missing"
-    if not (folder / f"{env_id}.zip").is_file():
+    if not model_file(folder, env_id).is_file():
         return "unstarted"
     target = int(target_steps if target_steps is not None else config.get("n_timesteps", 0))
     if _steps_done(folder) < target:
@@ -232,8 +234,7 @@ def _record_session(folder: Path, session: dict) -> float:
     data = _read_yaml(path) if path.exists() else {}
     sessions = [*data.get("sessions", []), session]
     total = round(sum(float(s["wall_seconds"]) for s in sessions), 1)
-    atomic_write(path, lambda tmp: tmp.write_text(yaml.safe_dump({"wall_seconds": total, "sessions": sessions},
-                                                                 sort_keys=False)))
+    write_yaml(path, {"wall_seconds": total, "sessions": sessions}, sort_keys=False)
     return total
 
 
@@ -347,10 +348,6 @@ def _normalised(value):
     return yaml.safe_load(yaml.safe_dump(value))
 
 
-def _train_parser() -> argparse.ArgumentParser:
-    return build_train_parser()
-
-
 def _is_own_flag(arg: str) -> bool:
     """Whether ``arg`` is one of the flags the sweep sets, also as train.py's parser would read an abbreviation
     (``--se 3``) or an attached value (``--seed=3``, ``-fDIR``)."""
@@ -363,7 +360,7 @@ def _is_own_flag(arg: str) -> bool:
 
 
 def plan_sweep(algos: Sequence[str], seeds: Sequence[int], log_folder: str | Path, train_args: Sequence[str],
-               env_id: str = "JengaTower-v0", command: Sequence[str] | None = None,
+               env_id: str = ENV_ID, command: Sequence[str] | None = None,
                cwd: str | Path | None = None) -> tuple[list[RunSpec], list[DemoJob]]:
     """The runs and demonstration recordings of a sweep, every check done before any work.
 
@@ -393,7 +390,7 @@ def plan_sweep(algos: Sequence[str], seeds: Sequence[int], log_folder: str | Pat
     if own:
         raise SweepError(f"{own[0].split('=', 1)[0]} is (or abbreviates) a flag the sweep sets for every run; give "
                          f"seeds with --seeds, algorithms with --algo, the folder with -f")
-    parser = _train_parser()
+    parser = build_train_parser()
     cwd = str(Path(cwd or os.getcwd()).resolve())
     log_folder = str(Path(cwd, log_folder).resolve())
     parser.prog = "python -m agents.sweep (a train.py flag)"
@@ -516,14 +513,10 @@ def _closing(folder: Path) -> dict[str, Any] | None:
 
 def _evaluations(folder: Path) -> tuple[np.ndarray, np.ndarray] | None:
     """(timesteps (n,), success rate (n,) over the episodes of each evaluation), or None."""
-    path = folder / "evaluations.npz"
-    if not path.is_file():
+    steps, successes = read_evaluations(folder)
+    if not steps:
         return None
-    with np.load(path) as data:
-        steps, successes = np.asarray(data["timesteps"]), np.asarray(data["successes"], dtype=float)
-    if len(steps) == 0:
-        return None
-    return steps.astype(int), successes.reshape(len(steps), -1).mean(axis=1)
+    return np.asarray(steps, dtype=int), np.asarray(successes, dtype=float).reshape(len(steps), -1).mean(axis=1)
 
 
 def collect_runs(log_folder: str | Path) -> list[dict[str, Any]]:
@@ -716,7 +709,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--seeds", type=int, nargs="+", default=[], metavar="SEED", help="training seeds")
     parser.add_argument("-f", "--log-folder", required=True, metavar="DIR",
                         help="the sweep's folder: runs in DIR/<algo>/<env>_<n>/")
-    parser.add_argument("--env", default="JengaTower-v0", help="environment id")
+    parser.add_argument("--env", default=ENV_ID, help="environment id")
     add_ray_argument(parser, "the training runs")
     parser.add_argument("--summarize-only", action="store_true", help="only write the summary of the runs in -f")
     parser.add_argument("--reps", type=int, default=DEFAULT_REPS,

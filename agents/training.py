@@ -51,6 +51,7 @@ from agents.runs import (
     write_progress,
     write_yaml,
 )
+from jenga_gym import ENV_ID
 
 if TYPE_CHECKING:
     from importlib.resources.abc import Traversable
@@ -551,7 +552,7 @@ def train(config: TrainConfig) -> Path:
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="train.py", description="Train an SB3 agent on JengaTower-v0.")
     parser.add_argument("--algo", choices=list(ALGOS), default="sac", help="algorithm (default sac)")
-    parser.add_argument("--env", default="JengaTower-v0", help="environment id")
+    parser.add_argument("--env", default=ENV_ID, help="environment id")
     parser.add_argument("--env-kwargs", nargs="*", action=EnvKwargsAction, default={}, metavar="KEY:VALUE",
                         help="environment arguments over the YAML's, e.g. action_mode:joint start_layers:5")
     parser.add_argument("-n", "--n-timesteps", type=int, help="training steps (default: the YAML's)")
