@@ -62,7 +62,7 @@ from agents.distributed import RayConnectionError, TaskError, add_ray_argument, 
 from agents.policies import ALGOS
 from agents.runs import CONFIG, PROGRESS, model_file, read_evaluations, write_yaml
 from agents.training import build_parser as build_train_parser
-from agents.training import load_hyperparams
+from agents.training import demo_entries, load_hyperparams
 from jenga_gym import ENV_ID
 from jenga_gym.stats import DEFAULT_REPS, seed_curve_band, seed_interval_estimates
 
@@ -405,8 +405,13 @@ def plan_sweep(algos: Sequence[str], seeds: Sequence[int], log_folder: str | Pat
         if args.demos and not Path(cwd, args.demos).exists():
             raise SweepError(f"--demos {args.demos!r} does not exist")
         demos_spec = args.demos or hp.get("demos")
-        if isinstance(demos_spec, dict) and not Path(cwd, str(demos_spec["path"])).exists():
-            _add_demo_job(demos, demos_spec, env_kwargs, cwd, algo)
+        try:
+            entries = demo_entries(demos_spec)
+        except ValueError as exc:
+            raise SweepError(str(exc)) from None
+        for entry in entries:
+            if isinstance(entry, dict) and not Path(cwd, str(entry["path"])).exists():
+                _add_demo_job(demos, entry, env_kwargs, cwd, algo)
         expected = _normalised({"algo": algo, "env": env_id, "env_kwargs": env_kwargs, "hyperparams": hp,
                                 "demos": demos_spec})
         n_envs = int(args.n_envs or hp.get("n_envs", 1))

@@ -124,7 +124,8 @@ class TrainConfig:
     :param n_timesteps: total environment steps of the run (a resumed run's included)
     :param n_envs: parallel environments (subprocesses when > 1)
     :param seed: of the model, the environments and the periodic evaluation's episodes
-    :param demos: a dataset path, or the YAML's ``{path, episodes, noise, ...}`` to record it when missing
+    :param demos: a dataset path, or the YAML's ``{path, episodes, noise, ...}`` to record it when missing,
+        or a list of these (their episodes pooled)
     :param pretrain_epochs: behaviour-cloning epochs on ``demos`` before online training
     :param eval_episodes: episodes per periodic evaluation
     :param command: the command line that started the run
@@ -147,7 +148,7 @@ class TrainConfig:
     n_timesteps: int = DEFAULTS["n_timesteps"]
     n_envs: int = DEFAULTS["n_envs"]
     seed: int = 0
-    demos: str | dict[str, Any] | None = None
+    demos: str | dict[str, Any] | list | None = None
     pretrain_epochs: int = DEFAULTS["pretrain_epochs"]
     eval_episodes: int = DEFAULTS["eval_episodes"]
     command: str = ""
@@ -173,6 +174,7 @@ class TrainConfig:
                                         or self.run_id < 1):
             raise ValueError(f"run_id must be an int >= 1, got {self.run_id!r}")
         self.chain_eval  # noqa: B018  (a bad chain_eval entry is refused before a run folder is made)
+        demo_entries(self.demos)  # so is a bad demos entry
         if self.anchored and not self.demos:
             raise ValueError("hold_actor_steps and bc_steps need demonstrations: give --demos or a demos entry in "
                              "the YAML")
@@ -310,7 +312,25 @@ def make_env(env_id: str, env_kwargs: dict, n_envs: int, seed: int):
                         vec_env_cls=SubprocVecEnv if n_envs > 1 else DummyVecEnv)
 
 
-def _load_or_record_demos(spec: str | dict, env_kwargs: dict, ray_address: str | None = None) -> list:
+def demo_entries(demos: str | dict | list | None) -> list[str | dict]:
+    """The datasets of a ``demos`` setting, one entry each (a path, or a YAML ``{path, ...}`` mapping).
+
+    :raises ValueError: on an entry that is neither, or a mapping without a ``path``
+    """
+    entries = list(demos) if isinstance(demos, list | tuple) else ([demos] if demos else [])
+    for entry in entries:
+        if not (isinstance(entry, str) or (isinstance(entry, dict) and "path" in entry)):
+            raise ValueError(f"a demos entry must be a dataset path or a mapping with a 'path', got {entry!r}")
+    return entries
+
+
+def load_or_record_demos(demos: str | dict | list, env_kwargs: dict, ray_address: str | None = None) -> list:
+    """The demonstration episodes of every dataset of ``demos`` (:func:`demo_entries`), pooled."""
+    return [episode for entry in demo_entries(demos)
+            for episode in _load_or_record_one(entry, env_kwargs, ray_address)]
+
+
+def _load_or_record_one(spec: str | dict, env_kwargs: dict, ray_address: str | None = None) -> list:
     """The demonstration episodes of ``spec``: a dataset path, or (from the YAML) ``{path: ...,
     episodes: N, noise: S, suction_flip: P, seed: K, env_kwargs: {...}}``, the dataset recorded
     first with those settings (every episode kept, DART noise; ``env_kwargs`` over the
@@ -407,7 +427,7 @@ class Experiment:
         from agents.dataset import to_transitions  # Minari: only with demonstrations
 
         start = time.perf_counter()
-        demos = _load_or_record_demos(config.demos, config.env_kwargs, config.ray_address)
+        demos = load_or_record_demos(config.demos, config.env_kwargs, config.ray_address)
         data = to_transitions(demos)  # once, for the cloning and the anchor
         if not config.resume:
             self._seed_and_clone(demos, data)

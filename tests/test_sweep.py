@@ -281,7 +281,7 @@ def test_ctrl_c_stops_running_runs_cleanly(tiny_conf, tmp_path, fake_train):
 
 
 # -- demonstrations --------------------------------------------------------------------------------
-def _conf_with_demos(path: Path, demos: dict) -> Path:
+def _conf_with_demos(path: Path, demos: dict | list) -> Path:
     path.write_text(yaml.safe_dump({ENV: {"n_timesteps": 100, "env_kwargs": {"steps_per_block": 40},
                                           "demos": demos}}))
     return path
@@ -305,6 +305,16 @@ def test_demonstrations_are_recorded_once_for_every_run(tmp_path, fake_train):
     assert demos_parser().parse_args(job.command("local:2")[3:]).ray_address == "local:2"  # --ray-address passed on
     (tmp_path / "out" / "demos" / "shared").mkdir(parents=True)  # once it exists, nothing is recorded
     assert plan_sweep(["sac"], [0], tmp_path / "s", ["-conf", str(conf)], command=fake_train, cwd=tmp_path)[1] == []
+
+
+def test_every_missing_dataset_of_a_list_is_recorded(tmp_path, fake_train):
+    (tmp_path / "out" / "have").mkdir(parents=True)
+    conf = _conf_with_demos(tmp_path / "d.yml", [{"path": "out/have", "episodes": 2},
+                                                 {"path": "out/top", "episodes": 3, "env_kwargs": {"start_layers": 17}},
+                                                 "out/have"])
+    runs, jobs = plan_sweep(["sac"], [0, 1], tmp_path / "s", ["-conf", str(conf)], command=fake_train, cwd=tmp_path)
+    assert len(runs) == 2
+    assert [(j.path, j.episodes, j.env_kwargs["start_layers"]) for j in jobs] == [("out/top", 3, 17)]
 
 
 def test_the_shipped_sac_and_td3_share_one_recording(tmp_path):

@@ -342,6 +342,29 @@ def test_demos_of_the_yaml_are_recorded_when_missing(ray, tmp_path, capsys):
     assert "recording" not in out and "replay buffer seeded with 40" in out
 
 
+def test_a_list_of_datasets_is_pooled(demos, tmp_path, capsys):
+    path, rec = demos
+    spec = {"path": str(tmp_path / "more"), "episodes": 1, "seed": 5, "env_kwargs": {"start_layers": 16}}
+    conf = _write_yaml(tmp_path / "sac.yml", _tiny_hyperparams("sac", demos=[str(path), spec], pretrain_epochs=1))
+    train_from_argv(_args("sac", tmp_path, conf, 60))
+    out = capsys.readouterr().out
+    assert f"demonstrations: 2 episodes from {path}" in out and "recording 1 expert episodes into" in out
+    from agents.dataset import load_demos
+
+    added = rec.transitions + sum(len(ep.actions) for ep in load_demos(spec["path"]))
+    assert f"replay buffer seeded with {added} demonstration transitions" in out
+
+
+@pytest.mark.parametrize("bad", [[{"episodes": 3}], [3]])
+def test_a_bad_demos_entry_is_refused(bad, tmp_path, capsys):
+    conf = _write_yaml(tmp_path / "sac.yml", _tiny_hyperparams("sac", demos=bad, pretrain_epochs=1))
+    with pytest.raises(SystemExit) as exit_info:
+        train_from_argv(_args("sac", tmp_path, conf, 60))
+    assert exit_info.value.code == 2
+    assert "a demos entry must be a dataset path or a mapping with a 'path'" in capsys.readouterr().err
+    assert not list(tmp_path.glob("sac/*"))  # refused before a run folder is made
+
+
 def test_demo_anchor_from_the_yaml(demos, tmp_path, capsys):
     path, rec = demos
     conf = _write_yaml(tmp_path / "sac.yml", _tiny_hyperparams("sac", hold_actor_steps=100, bc_steps=1))
