@@ -28,7 +28,7 @@ __all__ = ["EVAL_SEED_OFFSET", "ChainEval", "SuccessEval", "Checkpoint"]
 # the seeds the closing comparison and the demonstrations start at.
 EVAL_SEED_OFFSET = 10_000
 CHAIN_SEED_OFFSET = 1_000  # chained episodes: EVAL_SEED_OFFSET + seed + 1 000 + i
-TOWER_SEED_OFFSET = 2_000  # the k-th whole build: EVAL_SEED_OFFSET + seed + 2 000 + k
+TOWER_SEED_OFFSET = 2_000  # the k-th whole build of a run: EVAL_SEED_OFFSET + seed + 2 000 + k
 
 
 @dataclass(frozen=True)
@@ -38,14 +38,18 @@ class ChainEval:
     :param episodes: chained episodes per evaluation (0: none)
     :param env_kwargs: their environment arguments over the training's (default: a whole layer,
         3 blocks, from layers spread as :func:`agents.rollout.episode_options` spreads them)
-    :param tower_every: also one whole 54-block build every this many evaluations (0: never)
+    :param tower_every: also whole 54-block builds every this many evaluations (0: never)
+    :param towers: whole builds in each of those evaluations
     """
 
     episodes: int = 0
     env_kwargs: dict = field(default_factory=lambda: {"blocks_per_episode": 3})
     tower_every: int = 0
+    towers: int = 1
 
     def __post_init__(self) -> None:
+        if isinstance(self.towers, bool) or not isinstance(self.towers, int) or not 1 <= self.towers <= 1_000:
+            raise ValueError(f"chain_eval.towers must be an int in [1, 1000], got {self.towers!r}")
         for name in ("episodes", "tower_every"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= 10_000:
@@ -55,11 +59,13 @@ class ChainEval:
 
     @classmethod
     def from_yaml(cls, entry: dict | None) -> ChainEval:
-        """From the YAML's ``chain_eval: {episodes, env_kwargs, tower_every}`` (absent: no chained evaluation)."""
+        """From the YAML's ``chain_eval: {episodes, env_kwargs, tower_every, towers}`` (absent: no chained
+        evaluation)."""
         entry = dict(entry or {})
-        unknown = set(entry) - {"episodes", "env_kwargs", "tower_every"}
+        valid = ("episodes", "env_kwargs", "tower_every", "towers")
+        unknown = set(entry) - set(valid)
         if unknown:
-            raise ValueError(f"chain_eval has unknown keys {sorted(unknown)}; valid: episodes, env_kwargs, tower_every")
+            raise ValueError(f"chain_eval has unknown keys {sorted(unknown)}; valid: {', '.join(valid)}")
         return cls(**entry)
 
 
@@ -149,11 +155,14 @@ class SuccessEval(BaseCallback):
             self.logger.record("eval/chain_block_rate", score)
             line += f"; chained: {score:.0%} of blocks placed over {self.chain.episodes} episodes"
         if self.tower_env is not None and (len(self.timesteps) - 1) % self.chain.tower_every == 0:
-            k = len(self.tracks["tower"][0])
-            build = self._episodes(self.tower_env, TOWER_KWARGS, self.first_seed + TOWER_SEED_OFFSET + k, 1)
-            self._record("tower", build)
-            self.logger.record("eval/tower_success", float(build[0].success))
-            line += f"; whole build: {build[0].blocks_placed}/{build[0].blocks_to_place} placed"
+            k = len(self.tracks["tower"][0]) * self.chain.towers  # builds so far: every build has its own seed
+            builds = self._episodes(self.tower_env, TOWER_KWARGS, self.first_seed + TOWER_SEED_OFFSET + k,
+                                    self.chain.towers)
+            placed = self._record("tower", builds)
+            towers = float(np.mean([b.success for b in builds]))
+            self.logger.record("eval/tower_success", towers)
+            line += (f"; whole builds: {sum(b.success for b in builds)}/{len(builds)} complete, {placed:.0%} of "
+                     f"blocks placed")
         print(line, flush=True)
         if score >= self.best:  # ties go to the later, longer-trained model
             self.best = score

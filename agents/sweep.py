@@ -60,11 +60,11 @@ import yaml
 from agents.cli import atomic_write
 from agents.distributed import RayConnectionError, TaskError, add_ray_argument, ray_map, ray_runtime
 from agents.policies import ALGOS
-from agents.runs import CONFIG, PROGRESS, model_file, read_evaluations, write_yaml
+from agents.runs import CONFIG, PROGRESS, model_file, read_block_outcomes, read_evaluations, write_yaml
 from agents.training import build_parser as build_train_parser
 from agents.training import demo_entries, load_hyperparams
 from jenga_gym import ENV_ID
-from jenga_gym.stats import DEFAULT_REPS, seed_curve_band, seed_interval_estimates
+from jenga_gym.stats import DEFAULT_REPS, seed_curve_band, seed_interval_estimates, wilson_interval
 
 __all__ = ["RunSpec", "DemoJob", "run_id", "run_folder", "run_state", "plan_sweep", "train_one", "record_demos_job",
            "collect_runs", "summarize_sweep", "build_parser", "main"]
@@ -524,11 +524,21 @@ def _evaluations(folder: Path) -> tuple[np.ndarray, np.ndarray] | None:
     return np.asarray(steps, dtype=int), np.asarray(successes, dtype=float).reshape(len(steps), -1).mean(axis=1)
 
 
+def _last_towers(folder: Path) -> dict[str, Any] | None:
+    """The whole builds of the last periodic evaluation that had them (``chain_eval``), or None."""
+    steps, successes = read_evaluations(folder, "tower")
+    if not steps:
+        return None
+    builds, blocks = successes[-1], read_block_outcomes(folder, "tower")[-1]
+    return {"timesteps": int(steps[-1]), "builds": len(builds), "complete": int(sum(builds)),
+            "success": float(np.mean(builds)), "block_rate": float(np.mean(blocks))}
+
+
 def collect_runs(log_folder: str | Path) -> list[dict[str, Any]]:
     """Every run folder ``<log_folder>/<algo>/<env>_<n>/`` with a ``config.yml``, as a record: ``algo``, ``env``,
     ``seed``, ``run``, ``steps``, ``target_steps``, ``closing`` (:func:`_closing`), ``last_eval`` (the last
-    periodic evaluation), ``wall_seconds`` (every session the sweep ran, else ``timing.yml``'s last session;
-    ``wall_source`` says which) and ``curve`` (timesteps, success rates)."""
+    periodic evaluation), ``last_towers`` (:func:`_last_towers`), ``wall_seconds`` (every session the sweep ran,
+    else ``timing.yml``'s last session; ``wall_source`` says which) and ``curve`` (timesteps, success rates)."""
     root = Path(log_folder)
     records = []
     for config_path in sorted(root.glob("*/*/config.yml")):
@@ -544,6 +554,7 @@ def collect_runs(log_folder: str | Path) -> list[dict[str, Any]]:
             "seed": config.get("seed"), "run": str(folder.relative_to(root)), "steps": _steps_done(folder),
             "target_steps": config.get("n_timesteps"), "closing": _closing(folder),
             "last_eval": None if curve is None else {"timesteps": int(curve[0][-1]), "success": float(curve[1][-1])},
+            "last_towers": _last_towers(folder),
             "wall_seconds": sweep_wall if sweep_wall is not None else session_wall,
             "wall_source": "sweep sessions" if sweep_wall is not None else
             ("last session (timing.yml)" if session_wall is not None else None),
@@ -554,7 +565,9 @@ def collect_runs(log_folder: str | Path) -> list[dict[str, Any]]:
 
 _METRICS = (("closing_block_success", "closing comparison, per-block success"),
             ("closing_tower_success", "closing comparison, whole tower"),
-            ("last_eval_success", "last periodic evaluation"))
+            ("last_eval_success", "last periodic evaluation"),
+            ("last_tower_success", "last periodic evaluation, whole tower"),
+            ("last_tower_blocks", "last periodic evaluation, blocks placed in whole builds"))
 
 
 def _metric_values(runs: list[dict]) -> dict[str, list[float]]:
@@ -567,6 +580,9 @@ def _metric_values(runs: list[dict]) -> dict[str, list[float]]:
             values["closing_tower_success"].append(float(closing["tower_success"]))
         if r["last_eval"]:
             values["last_eval_success"].append(r["last_eval"]["success"])
+        if r["last_towers"]:
+            values["last_tower_success"].append(r["last_towers"]["success"])
+            values["last_tower_blocks"].append(r["last_towers"]["block_rate"])
     return values
 
 
@@ -626,17 +642,22 @@ def _with_ci(value: float | None, ci: Sequence[float] | None) -> str:
 def _markdown(groups: dict[str, list[dict]], aggregates: dict, reps: int) -> str:
     lines = ["# Sweep summary", "", "## Per seed", "",
              "| algo | seed | run | steps | closing per-block success [95% CI] | whole tower | last periodic eval | "
-             "wall time |", "|---|---|---|---|---|---|---|---|"]
+             "its whole builds | wall time |", "|---|---|---|---|---|---|---|---|---|"]
     for label, members in groups.items():
         for r in members:
             c = r["closing"] or {}
             tower = "-" if not c.get("tower_episodes") else \
                 f"{_with_ci(c.get('tower_success'), c.get('tower_success_ci95'))} of {c['tower_episodes']}"
             closing = "-" if not c else f"{_with_ci(c['block_success'], c['block_success_ci95'])} of {c['episodes']}"
-            last = "-" if not r["last_eval"] else f"{r['last_eval']['success']:.0%} at {r['last_eval']['timesteps']}"
+            last = "-" if not r["last_eval"] else f"{r['last_eval']['success']:.1%} at {r['last_eval']['timesteps']}"
+            t = r["last_towers"]
+            towers = "-" if not t else (f"{t['complete']}/{t['builds']} complete "
+                                        f"{_with_ci(t['success'], wilson_interval(t['complete'], t['builds']))}, "
+                                        f"{t['block_rate']:.1%} of blocks")
             wall = "-" if r["wall_seconds"] is None else f"{float(r['wall_seconds']) / 60:.1f} min"
             steps = f"{r['steps']}/{r['target_steps']}"
-            lines.append(f"| {label} | {r['seed']} | `{r['run']}` | {steps} | {closing} | {tower} | {last} | {wall} |")
+            lines.append(f"| {label} | {r['seed']} | `{r['run']}` | {steps} | {closing} | {tower} | {last} | {towers} "
+                         f"| {wall} |")
     lines += ["", f"## Across seeds (95% stratified-bootstrap CIs, rliable, {reps} resamples)", "",
               "| algo | score | seeds | IQM [95% CI] | mean [95% CI] |", "|---|---|---|---|---|"]
     for label, agg in aggregates.items():

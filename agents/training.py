@@ -121,7 +121,8 @@ class TrainConfig:
     :param env_id: the Gymnasium id
     :param env_kwargs: the environment's arguments (the YAML's with the command line's over them)
     :param hyperparams: the YAML entry, as read
-    :param n_timesteps: total environment steps of the run (a resumed run's included)
+    :param n_timesteps: total environment steps of the run (a resumed run's included; 0: no online
+        training, the run is its demonstrations' clone, evaluated and saved)
     :param n_envs: parallel environments (subprocesses when > 1)
     :param seed: of the model, the environments and the periodic evaluation's episodes
     :param demos: a dataset path, or the YAML's ``{path, episodes, noise, ...}`` to record it when missing,
@@ -165,7 +166,7 @@ class TrainConfig:
     def __post_init__(self) -> None:
         if self.algo not in ALGOS:
             raise ValueError(f"algo must be one of {list(ALGOS)}, got {self.algo!r}")
-        for name, least in (("n_timesteps", 1), ("n_envs", 1), ("pretrain_epochs", 0), ("eval_episodes", 0),
+        for name, least in (("n_timesteps", 0), ("n_envs", 1), ("pretrain_epochs", 0), ("eval_episodes", 0),
                             ("eval_freq", 0), ("save_freq", 0), ("final_eval_episodes", 0)):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int) or value < least:
@@ -227,7 +228,7 @@ class TrainConfig:
             raise FileNotFoundError(f"--resume {str(run)!r}: no {CONFIG} in {str(folder)!r}")
         saved = yaml.safe_load(path.read_text())
         return cls(algo=saved["algo"], env_id=saved["env"], env_kwargs=saved["env_kwargs"],
-                   hyperparams=saved["hyperparams"], n_timesteps=int(n_timesteps or saved["n_timesteps"]),
+                   hyperparams=saved["hyperparams"], n_timesteps=int(_first(n_timesteps, saved["n_timesteps"])),
                    n_envs=saved["n_envs"], seed=saved["seed"], demos=saved.get("demos"),
                    pretrain_epochs=saved["pretrain_epochs"], eval_episodes=saved["eval_episodes"],
                    command=saved.get("command", ""), resume=folder, **session)
@@ -443,12 +444,13 @@ class Experiment:
         transitions ``data`` (:func:`agents.dataset.to_transitions`)."""
         from agents.cloning import clone_actions, demo_labels, fill_replay_buffer  # torch, SB3 buffers
 
-        if self.config.algo in OFF_POLICY:
+        if self.config.algo in OFF_POLICY and self.config.n_timesteps > 0:  # a clone-only run never samples it
             added = fill_replay_buffer(self.model, demos)
             print(f"replay buffer seeded with {added} demonstration transitions", flush=True)
         epochs = self.config.pretrain_epochs
         if epochs > 0:
-            losses = clone_actions(self.model, data["observation"], demo_labels(data), epochs=epochs)
+            losses = clone_actions(self.model, data["observation"], demo_labels(data), epochs=epochs,
+                                   seed=self.config.seed)
             print(f"policy pretrained for {epochs} epochs (loss {losses[0]:.4f} -> {losses[-1]:.4f})", flush=True)
 
     def _anchor(self, data: dict):
@@ -474,6 +476,10 @@ class Experiment:
             if remaining > 0:
                 model.learn(remaining, callback=self.callbacks, reset_num_timesteps=self.config.resume is None,
                             progress_bar=self.config.progress, tb_log_name="tb")
+            elif not hasattr(model, "_logger"):  # no learn() (a clone-only run): the evaluation still logs
+                from stable_baselines3.common.logger import configure
+
+                model.set_logger(configure(str(self.run_folder / "tb" / "tb_1"), ["tensorboard"]))
         except KeyboardInterrupt:
             self.interrupted = True
             print(f"\ninterrupted at {model.num_timesteps} steps: saving", flush=True)
@@ -575,7 +581,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--env", default=ENV_ID, help="environment id")
     parser.add_argument("--env-kwargs", nargs="*", action=EnvKwargsAction, default={}, metavar="KEY:VALUE",
                         help="environment arguments over the YAML's, e.g. action_mode:joint start_layers:5")
-    parser.add_argument("-n", "--n-timesteps", type=int, help="training steps (default: the YAML's)")
+    parser.add_argument("-n", "--n-timesteps", type=int,
+                        help="training steps (default: the YAML's; 0: the demonstrations' clone only)")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--n-envs", type=int, help="parallel environments (subprocesses when > 1)")
     parser.add_argument("-conf", "--hyperparams",
@@ -604,10 +611,10 @@ def train_from_argv(argv: list[str] | None = None) -> Path:
     """Train as the command line ``argv`` says (bad flags exit with 2). :return: the run folder"""
     parser = build_parser()
     args = parser.parse_args(argv)
-    for name in ("n_timesteps", "n_envs"):
+    for name, least in (("n_timesteps", 0), ("n_envs", 1)):
         value = getattr(args, name)
-        if value is not None and value < 1:
-            parser.error(f"--{name.replace('_', '-')} must be >= 1, got {value}")
+        if value is not None and value < least:
+            parser.error(f"--{name.replace('_', '-')} must be >= {least}, got {value}")
     for name in ("eval_freq", "save_freq", "eval_episodes", "final_eval_episodes", "pretrain_epochs"):
         if getattr(args, name) is not None and getattr(args, name) < 0:
             parser.error(f"--{name.replace('_', '-')} must be >= 0, got {getattr(args, name)}")

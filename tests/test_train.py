@@ -342,6 +342,18 @@ def test_demos_of_the_yaml_are_recorded_when_missing(ray, tmp_path, capsys):
     assert "recording" not in out and "replay buffer seeded with 40" in out
 
 
+def test_a_clone_only_run_is_evaluated_and_saved(demos, tmp_path, yamls, capsys):
+    from agents.sweep import run_state
+
+    path, rec = demos
+    run = train_from_argv(_args("sac", tmp_path, yamls["sac"], 0, "--demos", str(path), "--pretrain-epochs", "1"))
+    out = capsys.readouterr().out
+    assert "policy pretrained for 1 epochs" in out and "replay buffer seeded" not in out  # nothing samples it
+    assert "[eval] 0 steps: success" in out and (run / "best_model.zip").is_file()
+    assert _progress(run) == 0 and read_evaluations(run)[0] == [0]
+    assert run_state(run, ENV, 0, final_eval_episodes=0) == "finished"
+
+
 def test_a_list_of_datasets_is_pooled(demos, tmp_path, capsys):
     path, rec = demos
     spec = {"path": str(tmp_path / "more"), "episodes": 1, "seed": 5, "env_kwargs": {"start_layers": 16}}
@@ -504,7 +516,7 @@ def test_interrupt_saves_and_exits_cleanly(sig, tmp_path, yamls):
 # -- bad arguments ---------------------------------------------------------------------------------
 @pytest.mark.parametrize("argv, message", [
     (["--algo", "foo"], "argument --algo: invalid choice: 'foo'"),
-    (["-n", "0"], "--n-timesteps must be >= 1, got 0"),
+    (["-n", "-1"], "--n-timesteps must be >= 0, got -1"),
     (["--n-envs", "0"], "--n-envs must be >= 1, got 0"),
     (["--eval-freq", "-1"], "--eval-freq must be >= 0, got -1"),
     (["--save-freq", "-5"], "--save-freq must be >= 0, got -5"),
@@ -608,7 +620,8 @@ def test_chained_evaluation_tracks_and_selects_on_chaining(tmp_path, monkeypatch
     # A short "whole build" (the top layer) keeps the test fast; the real one is TOWER_KWARGS.
     monkeypatch.setattr(callbacks, "TOWER_KWARGS", {"blocks_per_episode": 3, "start_layers": 17, "start_held": 0.0})
     monkeypatch.setattr(callbacks, "save_model", lambda model, path, with_buffer=True: model.save(path))
-    chain = callbacks.ChainEval(episodes=1, env_kwargs={"blocks_per_episode": 2, "start_layers": 16}, tower_every=2)
+    chain = callbacks.ChainEval(episodes=1, env_kwargs={"blocks_per_episode": 2, "start_layers": 16}, tower_every=2,
+                                towers=2)
     evaluator = callbacks.SuccessEval(tmp_path, ENV, {"start_layers": 17}, 100, 2, seed=0, chain=chain)
     model = _ExpertModel(evaluator.env)
     evaluator.model = model
@@ -619,15 +632,16 @@ def test_chained_evaluation_tracks_and_selects_on_chaining(tmp_path, monkeypatch
     finally:
         evaluator.close()
     out = capsys.readouterr().out
-    assert "chained: 100% of blocks placed over 1 episodes" in out and "whole build: " in out
+    assert "chained: 100% of blocks placed over 1 episodes" in out and "whole builds: " in out
     assert read_evaluations(tmp_path) == ([0, 100, 200], [[1.0, 1.0]] * 3)
     assert read_evaluations(tmp_path, "chain") == ([0, 100, 200], [[1.0]] * 3)
     assert read_block_outcomes(tmp_path, "chain") == [[1.0, 1.0]] * 3
-    # Every second evaluation adds a build; its blocks' outcomes are kept whatever it achieved.
+    # Every second evaluation adds two builds; their blocks' outcomes are kept whatever they achieved.
     tower_steps, tower_success = read_evaluations(tmp_path, "tower")
     tower_blocks = read_block_outcomes(tmp_path, "tower")
-    assert tower_steps == [0, 200] and [len(b) for b in tower_blocks] == [3, 3]
-    assert all(s[0] <= float(sum(b) == 3) for s, b in zip(tower_success, tower_blocks, strict=True))  # built: 3 placed
+    assert tower_steps == [0, 200] and [len(s) for s in tower_success] == [2, 2]
+    assert [len(b) for b in tower_blocks] == [6, 6]
+    assert all(sum(s) <= sum(b) / 3 for s, b in zip(tower_success, tower_blocks, strict=True))  # built: 3 placed
     assert len(model.saved) == 3  # ties go to the later model
     # A resumed run's evaluator reads the tracks back and keeps the best score.
     again = callbacks.SuccessEval(tmp_path, ENV, {"start_layers": 17}, 100, 2, seed=0, chain=chain)
@@ -643,4 +657,8 @@ def test_chain_eval_entry_is_checked_before_a_run_folder(tmp_path, capsys):
     with pytest.raises(SystemExit) as exc:
         train_from_argv(_args("sac", tmp_path, _write_yaml(tmp_path / "bad.yml", hp), 60))
     assert exc.value.code == 2 and "chain_eval has unknown keys ['every']" in capsys.readouterr().err
+    hp["chain_eval"] = {"episodes": 1, "tower_every": 1, "towers": 0}
+    with pytest.raises(SystemExit):
+        train_from_argv(_args("sac", tmp_path, _write_yaml(tmp_path / "bad.yml", hp), 60))
+    assert "chain_eval.towers must be an int in [1, 1000], got 0" in capsys.readouterr().err
     assert not (tmp_path / "sac").exists() or not list((tmp_path / "sac").iterdir())
