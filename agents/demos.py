@@ -2,7 +2,8 @@
 
 ``python -m agents.demos --episodes 200 --output out/demos`` records 200 successful episodes of
 :class:`agents.scripted.ScriptedExpert` and prints what it wrote; ``--noise S --suction-flip P
---all`` records DART demonstrations instead; ``--ray-address local`` (or a cluster's address) runs the
+--all`` records DART demonstrations instead, ``--learner MODEL --all`` DAgger data (the model acts, the
+expert labels); ``--ray-address local`` (or a cluster's address) runs the
 attempts as Ray tasks and writes the same dataset (:mod:`agents.recording`). This module is only the
 command line:
 :mod:`agents.recording` records (seeding, kept episodes, DART noise), :mod:`agents.dataset`
@@ -39,6 +40,8 @@ def build_parser() -> argparse.ArgumentParser:
                         help="DART: largest per-episode std of the noise on executed motion actions (default 0)")
     parser.add_argument("--suction-flip", type=float, default=0.0,
                         help="DART: probability per step of inverting the executed suction command (default 0)")
+    parser.add_argument("--learner", metavar="MODEL",
+                        help="DAgger: this saved SB3 model acts and the expert labels every state (no --noise)")
     parser.add_argument("--max-attempts", type=int, help="episodes to try at most (default max(2 N, N + 20))")
     parser.add_argument("--overwrite", action="store_true", help="replace an existing dataset")
     add_ray_argument(parser, "the attempts")
@@ -58,10 +61,10 @@ def record_from_argv(argv: list[str] | None = None) -> Recording:
         rec = record_demos(args.episodes, args.env_kwargs, args.seed, args.action_mode, only_success=not args.all,
                            path_or_id=args.output, progress=not args.no_progress, root=args.root,
                            max_attempts=args.max_attempts, overwrite=args.overwrite, noise=args.noise,
-                           suction_flip=args.suction_flip, ray_address=args.ray_address)
+                           suction_flip=args.suction_flip, ray_address=args.ray_address, learner=args.learner)
     except TaskError as exc:  # an attempt raised on Ray: nothing was written
         parser.exit(1, f"error: {exc}\n")
-    except (ValueError, FileExistsError, RuntimeError, RayConnectionError) as exc:
+    except (ValueError, FileExistsError, FileNotFoundError, RuntimeError, RayConnectionError) as exc:
         parser.exit(2, f"error: {exc}\n")
     kept = "successful episodes" if not args.all else "episodes"
     print(f"wrote {rec.episodes} {kept} ({rec.transitions} transitions) to {rec.path} (dataset id {rec.dataset_id})")

@@ -18,6 +18,12 @@ errors a cloned policy makes, which plain demonstrations never show: cloning noi
 took the single-block success from 0–40% to over 90% (README, "What mattered"). Keep failed noisy
 episodes too (``only_success=False``, ``--all``): their states are labelled all the same.
 
+**DAgger** (``learner=MODEL``, ``--learner MODEL``; Ross et al., 2011, "A Reduction of Imitation Learning
+and Structured Prediction to No-Regret Online Learning"): a trained model acts and the expert labels every
+state it visits (``infos/expert_action``), so the data hold the states the learner itself reaches, where it
+drifts from the expert, and what the expert would do there. Without noise: the learner acts as it would
+when evaluated.
+
 **On Ray** (``ray_address``, ``--ray-address``; :mod:`agents.distributed`) the attempts are Ray tasks of one
 CPU each, mapped in batches: as many attempts as episodes are still missing (more when some have failed, by
 the success rate so far), until N are kept. The kept episodes are the first N in attempt order and the
@@ -45,13 +51,17 @@ from tqdm import tqdm
 import jenga_gym  # noqa: F401  (registers the environment)
 from agents.dataset import INFO_KEYS, check_destination, write_dataset
 from agents.distributed import check_ray_address, ray_map, ray_runtime
+from agents.policies import load_policy
 from agents.rollout import episode_options, run_episode
 from agents.scripted import ScriptedExpert
 from jenga_gym import ENV_ID
 
-__all__ = ["DEFAULT_OUTPUT", "NoisyPolicy", "Recording", "record_demos"]
+__all__ = ["DEFAULT_OUTPUT", "DEMO_SETTINGS", "LearnerActs", "NoisyPolicy", "Recording", "record_demos"]
 
 DEFAULT_OUTPUT = "out/demos"
+# The recording settings a YAML demos entry may give: record_demos' keyword arguments, and (dashed) the flags
+# of python -m agents.demos.
+DEMO_SETTINGS = ("noise", "suction_flip", "seed", "learner")
 
 
 @dataclass
@@ -105,11 +115,42 @@ class NoisyPolicy:
         return action, state
 
 
+class LearnerActs:
+    """DAgger: the learner's action is executed, the expert's is kept as the label.
+
+    :param learner: the acting policy (SB3's ``predict``), e.g. a cloned model
+    :param expert: the labelling policy, normally the scripted expert
+    """
+
+    def __init__(self, learner, expert):
+        self.learner, self.expert = learner, expert
+        self.label: np.ndarray | None = None
+
+    def seed(self, seed: int) -> None:
+        """Start an episode (both policies act deterministically: nothing to draw)."""
+
+    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
+        label, _ = self.expert.predict(observation, None, episode_start, True)
+        self.label = np.asarray(label, dtype=np.float32)
+        return self.learner.predict(observation, state, episode_start, True)
+
+
+def _labeller(policy, noise: float, suction_flip: float, learner) -> NoisyPolicy | LearnerActs | None:
+    """What acts and keeps ``policy``'s labels: the ``learner`` (DAgger), DART noise, or None (``policy``
+    acts unlabelled)."""
+    if learner is not None:
+        if noise or suction_flip:
+            raise ValueError(f"a learner (DAgger) acts as it is: give no noise ({noise}) or suction_flip "
+                             f"({suction_flip}) with it")
+        return LearnerActs(learner, policy)
+    return NoisyPolicy(policy, noise, suction_flip) if noise or suction_flip else None  # validates both
+
+
 class _Recorder(gym.Wrapper):
     """Keeps the observations, executed actions, rewards, flags and infos of the current episode,
-    and the labels of a :class:`NoisyPolicy` when given one."""
+    and the labels of a :class:`NoisyPolicy` or :class:`LearnerActs` when given one."""
 
-    def __init__(self, env: gym.Env, labels: NoisyPolicy | None = None):
+    def __init__(self, env: gym.Env, labels: NoisyPolicy | LearnerActs | None = None):
         super().__init__(env)
         self.labels = labels
 
@@ -158,7 +199,8 @@ class _Recorder(gym.Wrapper):
         )
 
 
-def _attempt(env: _Recorder, acting, noisy: NoisyPolicy | None, env_kwargs: dict, seed: int, index: int):
+def _attempt(env: _Recorder, acting, noisy: NoisyPolicy | LearnerActs | None, env_kwargs: dict, seed: int,
+             index: int):
     """Attempt ``index`` of a recording: seed ``seed + index``, the evaluation's reset options of episode
     ``index``, a fresh noise stream. :return: (its :class:`agents.rollout.EpisodeResult`, its reset options)"""
     options = episode_options(env, env_kwargs, index)
@@ -178,6 +220,7 @@ class _AttemptSpec:
     noise: float
     suction_flip: float
     policy: Any = None  # None: the scripted expert, made once per worker
+    learner: str | None = None  # DAgger: a model file, loaded once per worker
 
 
 _WORKER: dict = {}  # a Ray worker's environment and expert, reused across its attempts
@@ -196,8 +239,10 @@ def _record_attempt(task: tuple[_AttemptSpec, int]) -> tuple[bool, Any]:
         base = gym.make(spec.env_id, **spec.env_kwargs)
         _WORKER.update(key=key, env=_Recorder(base), expert=ScriptedExpert.for_env(base))
     env = _WORKER["env"]
+    if spec.learner is not None and _WORKER.get("learner_file") != spec.learner:
+        _WORKER.update(learner_file=spec.learner, learner=load_policy(spec.learner, env.env))
     policy = spec.policy if spec.policy is not None else _WORKER["expert"]
-    noisy = NoisyPolicy(policy, spec.noise, spec.suction_flip) if spec.noise or spec.suction_flip else None
+    noisy = _labeller(policy, spec.noise, spec.suction_flip, _WORKER.get("learner") if spec.learner else None)
     env.labels = noisy
     result, options = _attempt(env, noisy or policy, noisy, spec.env_kwargs, spec.seed, index)
     keep = result.success or not spec.only_success
@@ -231,7 +276,8 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
                  only_success: bool = True, path_or_id: str | os.PathLike = DEFAULT_OUTPUT, progress: bool = True, *,
                  root: str | os.PathLike | None = None, max_attempts: int | None = None, overwrite: bool = False,
                  policy=None, env_id: str = ENV_ID, noise: float = 0.0,
-                 suction_flip: float = 0.0, ray_address: str | None = None) -> Recording:
+                 suction_flip: float = 0.0, ray_address: str | None = None,
+                 learner: str | os.PathLike | None = None) -> Recording:
     """Record ``n_episodes`` episodes of the scripted expert (or ``policy``) as a Minari dataset.
 
     :param env_kwargs: keyword arguments of the environment (as ``--env-kwargs``)
@@ -253,6 +299,8 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
     :param noise: DART noise (module docstring): the largest per-episode standard deviation of the
         Gaussian noise added to the executed motion components; 0 records the policy as it acts
     :param suction_flip: with ``noise``, the probability per step of inverting the suction command
+    :param learner: DAgger (module docstring): a saved SB3 model that acts, ``policy`` labelling each
+        state; not with ``noise`` or ``suction_flip``
     :param ray_address: run the attempts as Ray tasks there (an :func:`agents.distributed.check_ray_address`
         value; module docstring); the same dataset as without
     :return: what was written
@@ -275,18 +323,19 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
     check_destination(path_or_id, root, overwrite)
 
     given = policy
+    learner = None if learner is None else str(learner)
     base = gym.make(env_id, **env_kwargs)
     policy = policy if policy is not None else ScriptedExpert.for_env(base)
     try:
-        noisy = NoisyPolicy(policy, noise, suction_flip) if noise or suction_flip else None  # validates both
-    except ValueError:
+        noisy = _labeller(policy, noise, suction_flip, None if learner is None else load_policy(learner, base))
+    except (ValueError, FileNotFoundError):
         base.close()
         raise
     env = _Recorder(base, noisy)
     try:
         if ray_address is not None:
             spec = _AttemptSpec(env_id=env_id, env_kwargs=env_kwargs, seed=seed, only_success=only_success,
-                                noise=noise, suction_flip=suction_flip, policy=given)
+                                noise=noise, suction_flip=suction_flip, policy=given, learner=learner)
             buffers, seeds, attempts, successes = _record_on_ray(spec, n_episodes, attempts_cap, ray_address,
                                                                  progress)
         else:
@@ -314,7 +363,9 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
             warnings.warn(f"only {len(buffers)} of {n_episodes} episodes succeeded in {attempts} attempts; "
                           f"writing those", RuntimeWarning, stacklevel=2)
         name = type(policy).__name__
-        if noisy is not None:
+        if learner is not None:
+            name += f" labelling the states of {learner} (DAgger)"
+        elif noisy is not None:
             name += f" with DART noise {noise} (suction flip {suction_flip})"
         description = (f"{env_id} demonstrations by {name}: {len(buffers)} "
                        f"{'successful ' if only_success else ''}episodes of {attempts} attempted "

@@ -60,6 +60,7 @@ import yaml
 from agents.cli import atomic_write
 from agents.distributed import RayConnectionError, TaskError, add_ray_argument, ray_map, ray_runtime
 from agents.policies import ALGOS
+from agents.recording import DEMO_SETTINGS
 from agents.runs import CONFIG, PROGRESS, model_file, read_block_outcomes, read_evaluations, write_yaml
 from agents.training import build_parser as build_train_parser
 from agents.training import demo_entries, load_hyperparams
@@ -296,7 +297,7 @@ class DemoJob:
     :param path: the dataset's path, as the YAML gives it (relative to ``cwd``)
     :param episodes: ``episodes`` of the entry
     :param env_kwargs: the training's environment arguments with the entry's ``env_kwargs`` over them
-    :param settings: ``noise``, ``suction_flip``, ``seed`` of the entry, where given
+    :param settings: the entry's recording settings (:data:`agents.recording.DEMO_SETTINGS`), where given
     :param cwd: working directory
     :param used_by: the algorithms whose runs load it
     """
@@ -313,9 +314,9 @@ class DemoJob:
         # The same recording as train.py's: every episode kept (--all), DART settings of the entry.
         cmd = [sys.executable, "-m", "agents.demos", "--episodes", str(self.episodes), "--all", "--output", self.path,
                "--no-progress"]
-        for key, flag in (("noise", "--noise"), ("suction_flip", "--suction-flip"), ("seed", "--seed")):
+        for key in DEMO_SETTINGS:
             if key in self.settings:
-                cmd += [flag, str(self.settings[key])]
+                cmd += ["--" + key.replace("_", "-"), str(self.settings[key])]
         if self.env_kwargs:
             cmd += ["--env-kwargs", *(f"{k}:{json.dumps(v)}" for k, v in self.env_kwargs.items())]
         if ray_address is not None:
@@ -432,7 +433,7 @@ def _add_demo_job(jobs: dict[str, DemoJob], spec: dict, env_kwargs: dict, cwd: s
         raise SweepError(f"the demos entry for {spec['path']!r} ({algo}) has no 'episodes' to record")
     job = DemoJob(path=str(spec["path"]), episodes=int(spec["episodes"]),
                   env_kwargs={**env_kwargs, **spec.get("env_kwargs", {})},
-                  settings={k: spec[k] for k in ("noise", "suction_flip", "seed") if k in spec}, cwd=cwd,
+                  settings={k: spec[k] for k in DEMO_SETTINGS if k in spec}, cwd=cwd,
                   used_by=(algo,))
     key = str(Path(cwd, job.path).resolve())
     if key not in jobs:

@@ -290,3 +290,48 @@ def test_recording_on_ray_writes_the_serial_dataset(tmp_path, capsys):
     # The dataset's description (seeds, attempts, successes) is the serial one's too.
     meta = [json.loads((tmp_path / name / "data" / "metadata.json").read_text()) for name in ("serial", "ray")]
     assert meta[0]["description"] == meta[1]["description"]
+
+
+# -- DAgger: the learner acts, the expert labels ----------------------------------------------------
+@pytest.fixture(scope="module")
+def learner_file(tmp_path_factory, env):
+    """An untrained SAC actor: it acts unlike the expert, which makes the labels tell."""
+    from stable_baselines3 import SAC
+
+    path = tmp_path_factory.mktemp("learner") / "learner.zip"
+    SAC("MultiInputPolicy", env, buffer_size=10, device="cpu", seed=3).save(path)
+    return path
+
+
+def test_dagger_executes_the_learners_actions_and_labels_the_experts(learner_file, tmp_path):
+    from agents.policies import load_policy
+
+    settings = {"env_kwargs": {"start_layers": MAX_LAYERS, "steps_per_block": 30}, "only_success": False,
+                "progress": False, "learner": learner_file}
+    rec = record_demos(2, path_or_id=tmp_path / "dagger", seed=4, **settings)
+    assert rec.episodes == 2
+    env = gym.make("JengaTower-v0", **settings["env_kwargs"])
+    try:
+        learner, expert = load_policy(str(learner_file), env), ScriptedExpert.for_env(env)
+    finally:
+        env.close()
+    for ep in load_demos(tmp_path / "dagger"):
+        obs_t = {k: v[:-1] for k, v in ep.observations.items()}
+        np.testing.assert_allclose(ep.actions, learner.predict(obs_t, deterministic=True)[0], atol=1e-6)
+        np.testing.assert_allclose(ep.infos["expert_action"][1:], expert.predict(obs_t)[0], atol=1e-6)
+        assert np.abs(ep.actions - ep.infos["expert_action"][1:]).max() > 0.1  # they disagree
+    # On Ray: the same dataset, the learner loaded in the workers.
+    pytest.importorskip("ray")
+    again = record_demos(2, path_or_id=tmp_path / "ray", seed=4, ray_address="local:1", **settings)
+    assert (again.transitions, again.seeds) == (rec.transitions, rec.seeds)
+    for a, b in zip(load_demos(tmp_path / "dagger"), load_demos(tmp_path / "ray"), strict=True):
+        np.testing.assert_array_equal(a.actions, b.actions)
+        np.testing.assert_array_equal(a.infos["expert_action"], b.infos["expert_action"])
+
+
+def test_dagger_refuses_noise_and_a_missing_model(learner_file, tmp_path, capsys):
+    with pytest.raises(ValueError, match=r"a learner \(DAgger\) acts as it is: give no noise \(0.3\)"):
+        record_demos(1, path_or_id=tmp_path / "a", progress=False, learner=learner_file, noise=0.3)
+    with pytest.raises(SystemExit) as exit_info:
+        record_from_argv(["--episodes", "1", "--output", str(tmp_path / "b"), "--learner", str(tmp_path / "no.zip")])
+    assert exit_info.value.code == 2 and "no.zip" in capsys.readouterr().err
