@@ -318,6 +318,16 @@ def test_every_missing_dataset_of_a_list_is_recorded(tmp_path, fake_train):
     assert [(j.path, j.episodes, j.env_kwargs["start_layers"]) for j in jobs] == [("out/top", 3, 17)]
 
 
+def test_a_dagger_entry_records_with_its_learner(tmp_path, fake_train):
+    conf = _conf_with_demos(tmp_path / "d.yml", {"path": "out/dagger", "episodes": 4, "learner": "models/m.zip",
+                                                 "seed": 9})
+    (job,) = plan_sweep(["sac"], [0], tmp_path / "s", ["-conf", str(conf)], command=fake_train, cwd=tmp_path)[1]
+    from agents.demos import build_parser as demos_parser
+
+    recorded = demos_parser().parse_args(job.command()[3:])
+    assert (recorded.learner, recorded.seed, recorded.noise, recorded.all) == ("models/m.zip", 9, 0.0, True)
+
+
 def test_the_shipped_sac_and_td3_share_one_recording(tmp_path):
     runs, jobs = plan_sweep(["sac", "td3"], [0, 1], tmp_path / "s", [], command=["true"], cwd=tmp_path)
     assert len(runs) == 4
