@@ -2,7 +2,7 @@
 
 ``python bench/train_speed.py [--steps N] [--repeat R] [--seed S] [--skip-panda]``
 
-Both models are SAC + HER with the settings of ``hyperparams/sac.yml`` (MultiInputPolicy, 3 x 256
+Both models are SAC + HER with the settings of ``hyperparams/sac_online.yml`` (MultiInputPolicy, 3 x 256
 units, batch 256, one gradient step per env step, one torch thread), so the comparison is of the
 environments' cost inside a training loop: an env step plus a gradient step. Each model first
 fills ``learning_starts`` steps (outside the clock); then every round trains each model for N env
@@ -16,6 +16,7 @@ from __future__ import annotations
 import argparse
 import statistics
 import time
+from pathlib import Path
 
 from common import load_avg, machine_info, quiet_stdout  # also puts the checkout on sys.path
 
@@ -33,15 +34,17 @@ with quiet_stdout():
         panda_gym = None
 
 ENV_ID = jenga_gym.ENV_ID
+# Online SAC's settings (the shipped sac.yml is a clone with no online steps to time).
+ONLINE_SAC = Path(__file__).resolve().parents[1] / "hyperparams" / "sac_online.yml"
 PACKAGES = ("numpy", "pybullet", "gymnasium", "stable-baselines3", "torch", "panda-gym")  # on the first line
 _LEARNING_STARTS = 500  # steps of random actions before the clock starts (both models)
 
 
 def make_model(env_id: str, seed: int, **env_kwargs) -> SAC:
-    """SAC + HER as ``hyperparams/sac.yml`` trains JengaTower-v0; panda gets the same settings
+    """SAC + HER as ``hyperparams/sac_online.yml`` trains JengaTower-v0; panda gets the same settings
     with the default features extractor (``agents.features.JengaFeatures`` reads Jenga's
     observation layout only)."""
-    hp = algo_kwargs(load_hyperparams("sac", ENV_ID), n_actions=1)
+    hp = algo_kwargs(load_hyperparams("sac", ENV_ID, ONLINE_SAC), n_actions=1)
     policy_kwargs = dict(hp.get("policy_kwargs") or {})
     if env_id != ENV_ID:
         policy_kwargs.pop("features_extractor_class", None)

@@ -1,28 +1,22 @@
-# SAC + HER started from the scripted expert (rl-baselines3-zoo layout: one entry per env).
-# 1. 300 noisy (DART) expert episodes of 3 blocks each (a whole layer, so the retreat from a
-#    placed block and the neighbours of slots 1 and 2 are in the data) are recorded the first
-#    time (out/demos/dart_cartesian_3blocks, about 10 minutes); they seed the replay buffer and
-#    the actor is cloned on the expert's labels for 40 epochs, through the fixed feature map
-#    agents.features.JengaFeatures.
-# 2. Online SAC: the actor is held at the clone for hold_actor_steps while the critic learns,
-#    then every gradient step is followed by bc_steps cloning steps (agents/finetune.py). Without
-#    the hold and the anchor, 5 000 online steps took the clone from 100% to 0% success.
+# The shipped SAC (rl-baselines3-zoo layout: one entry per env), built for the whole tower: the actor
+# of SAC cloned from long chains of the scripted expert, no online steps (n_timesteps 0; the online
+# recipe, sac_online.yml, chained worse: README "What mattered"). Two DART datasets (noise 0.5,
+# suction flips 0.02), recorded the first time and pooled: 240 episodes of 6 blocks from random start layers (0-16) and 100 of 9 blocks from layer 15,
+# the top three layers, where a clone of the first set alone stalled (block 52) or knocked the tower.
+# The one evaluation (step 0) is the run's result: 200 single blocks over all layers and 20 whole
+# builds (chain_eval); python -m agents.sweep trains it over seeds.
 JengaTower-v0:
-  n_timesteps: 20000
+  n_timesteps: 0
   env_kwargs: {action_mode: cartesian, blocks_per_episode: 1, start_layers: random, reward_type: sparse}
   policy: MultiInputPolicy
-  demos: {path: out/demos/dart_cartesian_3blocks, episodes: 300, noise: 0.5, suction_flip: 0.02, seed: 100000,
-          env_kwargs: {blocks_per_episode: 3}}
+  demos:
+    - {path: out/demos/dart_cartesian_chain6, episodes: 240, noise: 0.5, suction_flip: 0.02, seed: 100000,
+       env_kwargs: {blocks_per_episode: 6}}
+    - {path: out/demos/dart_cartesian_top9, episodes: 100, noise: 0.5, suction_flip: 0.02, seed: 200000,
+       env_kwargs: {blocks_per_episode: 9, start_layers: 15}}
   pretrain_epochs: 40
-  buffer_size: 300000
+  eval_episodes: 200
+  chain_eval: {episodes: 0, tower_every: 1, towers: 20}
+  buffer_size: 1000  # no online steps: the replay buffer is never filled
   batch_size: 256
-  gamma: 0.95
-  tau: 0.05
-  learning_rate: 0.00003
-  learning_starts: 0
-  ent_coef: auto_0.01
-  replay_buffer_class: HerReplayBuffer
-  replay_buffer_kwargs: {n_sampled_goal: 4, goal_selection_strategy: future}
   policy_kwargs: {net_arch: [256, 256, 256], features_extractor_class: agents.features.JengaFeatures}
-  hold_actor_steps: 5000
-  bc_steps: 4

@@ -328,11 +328,15 @@ def test_a_dagger_entry_records_with_its_learner(tmp_path, fake_train):
     assert (recorded.learner, recorded.seed, recorded.noise, recorded.all) == ("models/m.zip", 9, 0.0, True)
 
 
-def test_the_shipped_sac_and_td3_share_one_recording(tmp_path):
+def test_the_shipped_configurations_record_their_datasets_once(tmp_path):
     runs, jobs = plan_sweep(["sac", "td3"], [0, 1], tmp_path / "s", [], command=["true"], cwd=tmp_path)
     assert len(runs) == 4
-    assert [(j.path, j.used_by, j.episodes) for j in jobs] == [("out/demos/dart_cartesian_3blocks", ("sac", "td3"),
-                                                                 300)]
+    assert [(j.path, j.used_by, j.episodes) for j in jobs] == [
+        ("out/demos/dart_cartesian_chain6", ("sac",), 240), ("out/demos/dart_cartesian_top9", ("sac",), 100),
+        ("out/demos/dart_cartesian_3blocks", ("td3",), 300)]
+    online = str(sweep.REPO / "hyperparams" / "sac_online.yml")
+    _, jobs = plan_sweep(["sac", "td3"], [0], tmp_path / "t", ["-conf", online], command=["true"], cwd=tmp_path)
+    assert [(j.path, j.used_by) for j in jobs] == [("out/demos/dart_cartesian_3blocks", ("sac", "td3"))]
 
 
 def test_two_recordings_into_one_path_are_refused(tmp_path):
