@@ -676,50 +676,68 @@ def _markdown(groups: dict[str, list[dict]], aggregates: dict, reps: int) -> str
     return "\n".join(lines)
 
 
+_FIGURE_SCORES = {"closing_block_success": "single block\n(closing)", "last_eval_success": "single block\n(last eval)",
+                  "last_tower_success": "whole tower\n(last eval)"}
+
+
+def _figure_scores(scores: dict[str, list[float]]) -> list[str]:
+    """The scores a group shows per seed: its single-block success (the closing comparison's, else the last
+    periodic evaluation's) and, where it built towers in its periodic evaluation, the whole tower's."""
+    keys = ["closing_block_success" if scores["closing_block_success"] else "last_eval_success"]
+    return keys + (["last_tower_success"] if scores["last_tower_success"] else [])
+
+
 def _figure(groups: dict[str, list[dict]], aggregates: dict, bands: dict, envs: list[str]):
     from matplotlib.figure import Figure  # matplotlib only when the summary's figure is drawn
 
-    fig = Figure(figsize=(11, 4.2))
-    curves_ax, final_ax = fig.subplots(1, 2, gridspec_kw={"width_ratios": [2.2, 1]})
+    # Runs with one evaluation each (clones, n_timesteps 0) have no curve to draw: the scores alone.
+    with_curves = any(len(b["timesteps"]) > 1 for b in bands.values())
+    fig = Figure(figsize=(11, 4.2) if with_curves else (6, 4.2))
+    if with_curves:
+        curves_ax, final_ax = fig.subplots(1, 2, gridspec_kw={"width_ratios": [2.2, 1]})
+    else:
+        curves_ax, final_ax = None, fig.subplots()
     colours = [f"C{i}" for i in range(10)]
-    used: set[str] = set()
+    ticks: list[tuple[float, str]] = []
     for i, (label, members) in enumerate(groups.items()):
         colour = colours[i % len(colours)]
-        for m in members:
-            if m["curve"]:
-                curves_ax.plot(*m["curve"], color=colour, lw=0.8, alpha=0.35)
-        if label in bands:
-            b = bands[label]
-            curves_ax.plot(b["timesteps"], b["mean"], color=colour, lw=2, marker="o", ms=3,
-                           label=f"{label}: mean of {b['seeds']} seeds")
-            curves_ax.fill_between(b["timesteps"], b["ci95_low"], b["ci95_high"], color=colour, alpha=0.2)
+        if curves_ax is not None:
+            for m in members:
+                if m["curve"]:
+                    curves_ax.plot(*m["curve"], color=colour, lw=0.8, alpha=0.35)
+            if label in bands:
+                b = bands[label]
+                curves_ax.plot(b["timesteps"], b["mean"], color=colour, lw=2, marker="o", ms=3,
+                               label=f"{label}: mean of {b['seeds']} seeds")
+                curves_ax.fill_between(b["timesteps"], b["ci95_low"], b["ci95_high"], color=colour, alpha=0.2)
         scores = _metric_values(members)
-        key = "closing_block_success" if scores["closing_block_success"] else "last_eval_success"
-        used.add(key)
-        jitter = np.linspace(-0.12, 0.12, max(len(scores[key]), 1))
-        final_ax.scatter(i + jitter[: len(scores[key])], scores[key], color=colour, s=18, alpha=0.8, zorder=3)
-        agg = aggregates[label].get(key)
-        if agg:
-            for offset, name, marker in ((-0.25, "iqm", "s"), (0.25, "mean", "D")):
-                lo, hi = agg[f"{name}_ci95"]
-                final_ax.errorbar(i + offset, agg[name], yerr=[[agg[name] - lo], [hi - agg[name]]], color=colour,
-                                  marker=marker, ms=5, capsize=3)
-    curves_ax.plot([], [], color="grey", lw=6, alpha=0.3, label="band: 95% bootstrap CI of the mean over seeds")
-    curves_ax.plot([], [], color="grey", lw=0.8, alpha=0.5, label="thin: one seed each")
-    curves_ax.set_xlabel("training steps")
-    curves_ax.set_ylabel("success rate (periodic evaluation)")
-    curves_ax.set_ylim(-0.02, 1.02)
-    curves_ax.grid(alpha=0.3)
-    curves_ax.legend(fontsize=7, loc="lower right")
-    curves_ax.set_title(f"{', '.join(envs)}: learning curves across seeds", fontsize=10)
-    final_ax.set_xticks(range(len(groups)), list(groups))
-    final_ax.set_xlim(-0.6, len(groups) - 0.4)
+        for key in _figure_scores(scores):
+            x = len(ticks)
+            ticks.append((x, f"{label}\n{_FIGURE_SCORES[key]}"))
+            jitter = np.linspace(-0.12, 0.12, max(len(scores[key]), 1))
+            final_ax.scatter(x + jitter[: len(scores[key])], scores[key], color=colour, s=18, alpha=0.8, zorder=3)
+            agg = aggregates[label].get(key)
+            if agg:
+                for offset, name, marker in ((-0.25, "iqm", "s"), (0.25, "mean", "D")):
+                    lo, hi = agg[f"{name}_ci95"]
+                    final_ax.errorbar(x + offset, agg[name], yerr=[[agg[name] - lo], [hi - agg[name]]],
+                                      color=colour, marker=marker, ms=5, capsize=3)
+    if curves_ax is not None:
+        curves_ax.plot([], [], color="grey", lw=6, alpha=0.3, label="band: 95% bootstrap CI of the mean over seeds")
+        curves_ax.plot([], [], color="grey", lw=0.8, alpha=0.5, label="thin: one seed each")
+        curves_ax.set_xlabel("training steps")
+        curves_ax.set_ylabel("success rate (periodic evaluation)")
+        curves_ax.set_ylim(-0.02, 1.02)
+        curves_ax.grid(alpha=0.3)
+        curves_ax.legend(fontsize=7, loc="lower right")
+        curves_ax.set_title(f"{', '.join(envs)}: learning curves across seeds", fontsize=10)
+    final_ax.set_xticks([x for x, _ in ticks], [t for _, t in ticks], fontsize=8)
+    final_ax.set_xlim(-0.6, len(ticks) - 0.4)
     final_ax.set_ylim(-0.02, 1.02)
     final_ax.grid(alpha=0.3, axis="y")
-    if used:  # a group without a closing comparison shows its last periodic evaluation
-        what = "closing per-block success" if "closing_block_success" in used else "last periodic evaluation"
-        final_ax.set_ylabel(what + (" (or last evaluation)" if len(used) > 1 else "") + " per seed (dots)")
-    final_ax.set_title("IQM (square), mean (diamond), 95% CIs", fontsize=10)
+    final_ax.set_ylabel("success per seed (dots)")
+    title = "IQM (square), mean (diamond), 95% CIs"
+    final_ax.set_title(title if with_curves else f"{', '.join(envs)}: {title}", fontsize=10)
     fig.tight_layout()
     return fig
 

@@ -433,6 +433,21 @@ def test_summary_across_seeds(tmp_path):
     assert summarize_sweep(tmp_path, reps=REPS, seed=1)["aggregates"] == summary["aggregates"]
 
 
+def test_summary_of_clone_only_runs(tmp_path):
+    # One evaluation each (n_timesteps 0), with whole builds: no curve, the two scores per seed.
+    for seed, complete in ((0, 19), (1, 15), (2, 20)):
+        folder = _write_run(tmp_path, "sac", seed, [0], [1.0], None)
+        write_evaluations(folder, [0], [[1.0] * complete + [0.0] * (20 - complete)], "tower",
+                          [[1.0] * (54 * complete) + [0.0] * (54 * (20 - complete))])
+    summary = summarize_sweep(tmp_path, reps=REPS, seed=0)
+    towers = summary["aggregates"]["SAC"]["last_tower_success"]
+    assert towers["n"] == 3 and towers["mean"] == pytest.approx(0.9) and towers["iqm"] == pytest.approx(0.9)
+    lo, hi = towers["mean_ci95"]
+    assert 0.75 <= lo < 0.9 < hi <= 1.0
+    assert (tmp_path / "sweep_summary.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "| SAC | last periodic evaluation, whole tower | 3 | 90.0% [" in (tmp_path / "sweep_summary.md").read_text()
+
+
 def test_curve_band_on_different_evaluation_steps():
     a = ([0, 100, 200, 300], [0.0, 0.2, 0.4, 0.6])
     b = ([0, 150, 300], [0.0, 0.6, 0.6])
