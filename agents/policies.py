@@ -98,6 +98,11 @@ def load_model(path: str | Path, algo: str | None = None, env: gym.Env | None = 
         raise ValueError(f"cannot load {str(path)!r} as a {algo.upper()} model: {exc}") from None
     if env is not None:
         _check_spaces(model, env, path)
+    import torch  # loaded with SB3 by now
+
+    # Acting with these small networks gains nothing from a second thread, and two threads stall as soon
+    # as another process shares the cores: whole builds took 4-7x longer. One thread, as training has.
+    torch.set_num_threads(1)
     return model
 
 

@@ -462,8 +462,10 @@ def test_algo_of_model_reads_the_file(algo, tmp_path, cartesian_env):
     assert algo_of_model(path) == algo
     assert algo_of_model(str(path)) == algo
     # load_policy accepts the path without .zip too, and reads the algorithm itself.
+    torch.set_num_threads(2)
     policy = load_policy(str(tmp_path / f"{algo}_model"), cartesian_env)
     assert type(policy).__name__.lower() == algo
+    assert torch.get_num_threads() == 1  # acting runs on one thread, as training does
     with pytest.raises(ValueError, match="algo must be one of"):
         load_model(path, algo="a2c")
 
