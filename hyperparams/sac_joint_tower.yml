@@ -1,9 +1,9 @@
-# The whole tower, joint mode: the recipe of sac_tower.yml with action_mode joint. The actor of SAC
-# cloned from long chains of the scripted expert in joint mode, no online steps (n_timesteps 0). Two
-# DART datasets (noise 0.5, suction flips 0.02), recorded the first time and pooled: 240 episodes of
-# 6 blocks from random start layers (0-16) and 100 of 9 blocks from layer 15 (the top three layers).
-# The one evaluation (step 0) is the run's result: 200 single blocks over all layers and 10 whole
-# builds (chain_eval); python -m agents.sweep trains it over seeds.
+# An experiment, not shipped: the recipe of sac.yml (long chains, two pooled DART datasets, clone
+# only) in joint mode. 240 episodes of 6 blocks from random start layers (0-16; 11% of them place all
+# six; 240 334 transitions) and 100 of 9 blocks from layer 15 (none places all nine; 141 330).
+# Seeds 0 and 1 (results/sweeps/sac_joint_tower; seed 2 was stopped to free the machine): 200/200
+# single blocks each, whole builds 0/10 and 0/10 (61% and 54% of the blocks), worse than the 3-block
+# clone of sac_joint.yml (0/5, 4/5, 3/5).
 JengaTower-v0:
   n_timesteps: 0
   env_kwargs: {action_mode: joint, blocks_per_episode: 1, start_layers: random, reward_type: sparse}
