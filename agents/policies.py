@@ -101,7 +101,7 @@ def load_model(path: str | Path, algo: str | None = None, env: gym.Env | None = 
     import torch  # loaded with SB3 by now
 
     # Acting with these small networks gains nothing from a second thread, and two threads stall as soon
-    # as another process shares the cores: whole builds took 4-7x longer. One thread, as training has.
+    # as another process shares the cores (a 3-block episode took 3.8x longer). One thread, as training has.
     torch.set_num_threads(1)
     return model
 

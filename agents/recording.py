@@ -323,7 +323,7 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
     check_destination(path_or_id, root, overwrite)
 
     given = policy
-    learner = None if learner is None else str(learner)
+    learner = None if learner is None else os.path.abspath(learner)  # Ray workers may start elsewhere
     base = gym.make(env_id, **env_kwargs)
     policy = policy if policy is not None else ScriptedExpert.for_env(base)
     try:
