@@ -144,7 +144,7 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=1000, help="env steps per measurement (default 1000)")
     ap.add_argument("--repeat", type=int, default=3,
-                    help="rounds; rates are medians over them (default 3, as DESIGN.md section 6)")
+                    help="rounds; rates are medians over them (default 3, as docs/benchmarks.md's anchors)")
     ap.add_argument("--seed", type=int, default=0, help="reset / action-space seed (default 0)")
     ap.add_argument("--skip-panda", action="store_true", help="leave out the panda-gym baseline")
     ap.add_argument("--tower-steps", type=int, default=600,
@@ -256,7 +256,8 @@ def main(argv: list[str] | None = None) -> int:
               f"{100 * med(c.reset_share):>6.1f}% {100 * med(c.policy_share):>7.1f}%")
     print("steps/s: median over rounds (best beside it); x panda: median over rounds of rate / panda's rate in "
           "the same round; step alone: steps per second of time inside env.step (no policy, no reset), and its "
-          "x panda against panda's steps/s (random actions, resets included: the DESIGN.md section 7 figure); "
+          "x panda against panda's steps/s (random actions, resets included: the 2026-12-15 figure of "
+          "docs/benchmarks.md); "
           "eps/run: episodes ended per measurement; reset %, policy %: share of the wall time "
           "in env.reset() and in choosing the action (action_space.sample() or expert.predict()).")
     print()

@@ -29,7 +29,7 @@ a free cup "top layers awake / asleep" (whether any dynamic tower block moves at
 start: Bullet zeroes a sleeping body's velocity).
 
 Rates: "with resets" counts the wall time of the loop except the policy; "env.step alone" only the
-time inside ``env.step`` (the figure of DESIGN.md section 7). Each workload's ratio is against panda's
+time inside ``env.step`` (the 2026-12-15 figure of docs/benchmarks.md). Each workload's ratio is against panda's
 rate (random actions, resets included) measured just before and just after it, averaged, so that load
 drift hits both sides alike; absolute rates drift with load, and this is a profile, not the benchmark
 (``bench/env_speed.py`` is). The reset alone is timed R times on the expert's environment.

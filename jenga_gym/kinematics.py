@@ -17,7 +17,7 @@ E     0         180 deg      -d5    0
 Frame {0} is the robot base on the table (table top z = 0). The report's inverse kinematics
 keeps the tool pointing straight down (``q2 + q3 + q4 = -90 deg``); the tool frame is then
 ``R_0E = Rz(psi)`` with ``psi = 90 deg + q1 - q5``, so ``q5`` sets the heading (yaw) of what
-the tool holds. See ``shared/DESIGN.md`` section 1 for the resolved parameters.
+the tool holds. ``docs/report_errata.md`` gives the resolved parameters and the report's errata.
 """
 
 from __future__ import annotations

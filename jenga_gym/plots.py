@@ -294,7 +294,7 @@ def plot_arm_3d(
     Links are thick lines between successive frame origins (the grey base column runs from the
     table to joint 2 at z = d1), joints are black dots at frames {1}..{5}, and the tool frame {E}
     gets its x (red), y (green), z (blue) axes as arrows. With the tool pointing down z_E is
-    +z_0 (DESIGN.md erratum 2): the approach direction is -z_E.
+    +z_0 (erratum 2, docs/report_errata.md): the approach direction is -z_E.
 
     :param q: joint angles (rad)
     :param spec: the arm; default ``ArmSpec()``

@@ -1,13 +1,13 @@
 """Re-derive every numeric result of the kinematics report and set it beside what the report printed.
 
-Run ``python -m jenga_gym.report`` (add ``--plots DIR`` to also write the figures). The report is
-``shared/seeds/000_b7d0c82bc2a2ff33.txt``; its errors are listed (and numbered) in
-``shared/DESIGN.md`` section 1, "Errata of the report". Every comparison below is a :class:`Row`:
+Run ``python -m jenga_gym.report`` (add ``--plots DIR`` to also write the figures). The report is the
+student kinematics report the arm comes from (not part of this repository); its errors are listed
+and numbered in ``docs/report_errata.md``, "Errata of the report". Every comparison below is a :class:`Row`:
 the value computed here (SI: metres, radians), the value the report printed (converted to SI), and
 a verdict:
 
 * ``✓``            agrees within the printed rounding;
-* ``✗ erratum N``  differs, and DESIGN.md's erratum N explains why;
+* ``✗ erratum N``  differs, and erratum N of docs/report_errata.md explains why;
 * ``⚠ erratum N``  the printed number is right but erratum N applies to it (e.g. below the table);
 * ``✗ unexplained`` / ``? erratum N not reproduced`` mean the code or the tables below are wrong.
 
@@ -60,7 +60,7 @@ __all__ = [
 
 # The report's arm with the resolved lengths and the default (section 2.6.2) joint limits.
 SPEC = ArmSpec()
-d1, d2, d3, d4, d5 = SPEC.lengths  # 0.15, 0.20, 0.25, 0.10, 0.05 m (DESIGN.md section 1)
+d1, d2, d3, d4, d5 = SPEC.lengths  # 0.15, 0.20, 0.25, 0.10, 0.05 m (docs/report_errata.md)
 _S2, _S3 = math.sqrt(2.0), math.sqrt(3.0)
 
 # Printed-rounding tolerances. Angles printed with 4 decimals carry the report's own rounding of
@@ -182,7 +182,7 @@ REPORTED_VERTEX_IK: dict[tuple[str, str], tuple[float, ...]] = {
 REPORTED_VERTEX_CLAIMS = {"down_within_limits": True, "up_within_limits": False, "up_fails_on": "q2 < 0"}
 
 #: Sections 2.5, 2.6 and Table 2: parameters the report states as numbers (SI).
-#: Value, printed decimals, the value the rest of the report requires (DESIGN.md section 1/2).
+#: Value, printed decimals, the value the rest of the report requires (docs/report_errata.md).
 REPORTED_PARAMETERS: dict[tuple[str, str], tuple[float, int, float]] = {
     # (where, what): (printed (m), printed decimals, required (m))
     ("Table 2", "d2"): (0.15, 2, d2),
@@ -193,7 +193,7 @@ REPORTED_PARAMETERS: dict[tuple[str, str], tuple[float, int, float]] = {
     ("2.5", "tower centre y"): (0.2, 2, TowerLayout().center[1]),
 }
 
-#: Printed values that are wrong, keyed (section, case, quantity) -> DESIGN.md erratum number.
+#: Printed values that are wrong, keyed (section, case, quantity) -> erratum number (docs/report_errata.md).
 KNOWN_DISCREPANCIES: dict[tuple[str, str, str], int] = {
     ("param", "Table 2", "d2"): 1,
     ("param", "Table 2", "d3"): 1,
@@ -248,7 +248,7 @@ class Row:
     :param computed: this module's value (SI)
     :param reported: the report's value (SI), None if the report printed nothing to compare
     :param tolerance: agreement needed to match (SI), from the printed rounding
-    :param erratum: DESIGN.md erratum number that applies, or None
+    :param erratum: number of the erratum (docs/report_errata.md) that applies, or None
     :param note: why the erratum applies when the printed value itself is right
     """
 
@@ -544,11 +544,11 @@ def format_report(ascii_only: bool = False) -> str:
     line = "=" * 100
 
     add(line)
-    add("Kinematics report re-derived (shared/seeds/000_b7d0c82bc2a2ff33.txt) vs DESIGN.md section 1 errata")
+    add("The student kinematics report re-derived and checked against its errata (docs/report_errata.md)")
     add(f"arm: d1..d5 = {', '.join(_fmt(v, 2) for v in SPEC.lengths)} m; default limits (deg) "
         + ", ".join(f"{n} [{math.degrees(lo):g}, {math.degrees(hi):g}]"
                     for n, lo, hi in zip(JOINT_NAMES, SPEC.q_min, SPEC.q_max, strict=True)))
-    add("verdict: ✓ matches within printed rounding, ✗ erratum N differs (DESIGN.md erratum N), "
+    add("verdict: ✓ matches within printed rounding, ✗ erratum N differs (docs/report_errata.md), "
         "⚠ erratum N right but flawed"
         if not ascii_only else
         "verdict: ok matches within printed rounding, x erratum N differs, ! erratum N right but flawed")
@@ -637,7 +637,8 @@ def format_report(ascii_only: bool = False) -> str:
     n_err = sum(r.status == "erratum" for r in rows)
     add("\n" + line)
     add(f"{n_cmp} comparisons: {n_cmp - n_err - len(bad)} agree, {n_err} wrong in the report (explained by "
-        f"DESIGN.md errata {sorted({r.erratum for r in rows if r.status == 'erratum'})}), {len(bad)} unexplained")
+        f"errata {sorted({r.erratum for r in rows if r.status == 'erratum'})} of docs/report_errata.md), "
+        f"{len(bad)} unexplained")
     for r in bad:
         add(f"  {r.marker(ascii_only)}: {r.section} {r.case} {r.quantity}: computed {r.computed} "
             f"vs report {r.reported}")
@@ -659,7 +660,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     parser = argparse.ArgumentParser(
         prog="python -m jenga_gym.report",
-        description="Re-derive the kinematics report's numbers and mark where it is wrong (DESIGN.md errata).",
+        description="Re-derive the kinematics report's numbers and mark where it is wrong "
+                    "(errata: docs/report_errata.md).",
     )
     parser.add_argument("--plots", metavar="DIR", type=Path, help="also write the figures as PNG into DIR")
     parser.add_argument("--ascii", action="store_true", help="ASCII markers instead of ✓ ✗ ⚠")

@@ -20,7 +20,7 @@ __all__ = ["SuccessCriteria", "CRITERIA", "block_yaw", "yaw_error", "placement_e
 
 @dataclass(frozen=True)
 class SuccessCriteria:
-    """Tolerances of DESIGN.md section 5 (SI units)."""
+    """Tolerances of the success definition in docs/physics.md (SI units)."""
 
     xy_tolerance: float = 0.005
     z_tolerance: float = 0.003

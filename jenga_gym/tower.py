@@ -68,7 +68,7 @@ class TowerLayout:
     :param n_layers: number of layers
     :param blocks_per_layer: blocks side by side in a layer
     :param gap: clearance between neighbours in a layer (m); 0.5-1 mm keeps a neighbour that
-        settled into the slot from being hit (DESIGN.md section 2)
+        settled into the slot from being hit (docs/physics.md)
     :param first_layer_yaw: heading of layer 0's long axis (rad); each layer adds 90 deg
     """
 

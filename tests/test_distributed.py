@@ -302,7 +302,7 @@ def _descendants(pid: int) -> set[int]:
 
 class HeadNode:
     """``ray start --head --block`` on this machine, with a token of its own; :meth:`stop` sends SIGTERM to that one
-    process, by its PID (it drains and stops the whole node; DESIGN.md, section 7)."""
+    process, by its PID (it drains and stops the whole node; docs/benchmarks.md, Ray)."""
 
     def __init__(self, folder: Path, cpus: int = 3):
         self.port = _free_port()

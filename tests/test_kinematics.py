@@ -1,8 +1,8 @@
 """Tests of jenga_gym.kinematics against independent facts.
 
 References used here never come from the code under test: the DH table and the closed form
-of DESIGN.md section 1, the report's numeric matrices and vertex IK tables (with the errata
-of DESIGN.md applied), and a plain re-implementation of the modified-DH product.
+of docs/report_errata.md, the report's numeric matrices and vertex IK tables (with the errata
+of docs/report_errata.md applied), and a plain re-implementation of the modified-DH product.
 """
 
 from __future__ import annotations
@@ -53,7 +53,7 @@ def wrap_to(angle, period):
 
 
 def closed_form_position(q, lengths=(D1, D2, D3, D4, D5)):
-    """DESIGN.md section 1: p = (-rho s1, rho c1, d1 + d2 s2 + d3 s23 + (d4 + d5) s234)."""
+    """docs/report_errata.md: p = (-rho s1, rho c1, d1 + d2 s2 + d3 s23 + (d4 + d5) s234)."""
     d1, d2, d3, d4, d5 = lengths
     q = np.asarray(q, dtype=float)
     q1, q2, q3, q4 = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
@@ -87,7 +87,7 @@ def _rz4(t):
 
 
 def reference_chain(q, lengths=(D1, D2, D3, D4, D5)):
-    """Modified DH, T_i = Dx(a) Rx(alpha) Dz(d) Rz(theta), straight from DESIGN.md's table."""
+    """Modified DH, T_i = Dx(a) Rx(alpha) Dz(d) Rz(theta), straight from docs/report_errata.md's table."""
     d1, d2, d3, d4, d5 = lengths
     q1, q2, q3, q4, q5 = (float(v) for v in q)
     rows = [

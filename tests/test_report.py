@@ -1,7 +1,7 @@
 """The re-derived kinematics report: its numbers, its erratum markers, its CLI and figures.
 
-Expected values are literals from the report (shared/seeds/000_b7d0c82bc2a2ff33.txt) with the
-corrections of shared/DESIGN.md section 1, never the module's own output.
+Expected values are literals from the student kinematics report with the corrections of
+docs/report_errata.md, never the module's own output.
 """
 
 from __future__ import annotations
@@ -181,14 +181,14 @@ EXPECTED_NOTES = {
 }
 
 
-def test_wrong_values_flagged_exactly_where_design_md_says():
+def test_wrong_values_flagged_exactly_where_the_errata_say():
     rows = report_rows()
     wrong = {(r.section, r.case, r.quantity): r.erratum for r in rows if r.status == "erratum"}
     assert wrong == EXPECTED_WRONG
     assert not [r for r in rows if r.status in ("unexplained", "not reproduced")]
 
 
-def test_notes_flagged_exactly_where_design_md_says():
+def test_notes_flagged_exactly_where_the_errata_say():
     notes = {(r.section, r.case, r.quantity): r.erratum for r in report_rows() if r.status == "note"}
     assert notes == EXPECTED_NOTES
 
@@ -268,7 +268,7 @@ def test_tower_lies_in_the_top_down_workspace():
     for z in (0.0, tower.height):
         lo, hi = _topdown_reach(w, z)
         assert lo < near and far < hi, (z, lo, hi)
-    # Nothing top-down within the limits reaches behind the base (y < 0), DESIGN.md section 1.
+    # Nothing top-down within the limits reaches behind the base (y < 0), docs/report_errata.md.
     assert w["topdown_rho"].min() > 0
 
 

@@ -1,11 +1,13 @@
-"""The project's shape: imports flow one way with no cycle, and every command is installed and
-answers ``--help`` and bad flags the way argparse does."""
+"""The project's shape: imports flow one way with no cycle, every command is installed and
+answers ``--help`` and bad flags the way argparse does, and no file points outside the repository."""
 
 from __future__ import annotations
 
 import ast
 import importlib
 import inspect
+import re
+import subprocess
 import sys
 from pathlib import Path
 
@@ -142,3 +144,54 @@ def test_console_scripts_are_installed():
     bin_dir = Path(sys.executable).parent
     missing = [s for s in _console_scripts() if not (bin_dir / s).exists()]
     assert not missing, f"not installed next to {sys.executable}: {missing} (reinstall the project)"
+
+
+# Notes kept outside the repository (a design file, the seed report, the shared folder beside the
+# checkout) are not there for a user of the repository, so the project keeps its own in docs/.
+_OUTSIDE = re.compile(r"design\.md|\.\.[/\\]shared|shared[/\\](?:design|seeds)", re.IGNORECASE)
+_NOT_PROJECT = {".git", ".venv", "out", "logs", "build", "__pycache__", ".pytest_cache", ".ruff_cache"}
+
+
+def _repository_files(root: Path) -> list[Path]:
+    """The git-tracked files under ``root``; outside a git checkout, every file but the venv and outputs."""
+    try:
+        listed = subprocess.run(["git", "ls-files", "-z"], cwd=root, capture_output=True, check=True).stdout
+        return [root / name for name in listed.decode().split("\0") if name]
+    except (OSError, subprocess.CalledProcessError):
+        return [path for path in root.rglob("*") if path.is_file()
+                and not any(part in _NOT_PROJECT or part.endswith(".egg-info")
+                            for part in path.relative_to(root).parts)]
+
+
+def outside_references(root: Path) -> list[str]:
+    """``path:line: text`` of every line of a text file in the repository that points outside it."""
+    found = []
+    for path in _repository_files(root):
+        try:
+            text = path.read_bytes().decode("utf-8")
+        except (OSError, UnicodeDecodeError):  # binary (figures, models, arrays) or gone
+            continue
+        if "\0" in text:
+            continue
+        found += [f"{path.relative_to(root)}:{n}: {line.strip()}"
+                  for n, line in enumerate(text.splitlines(), 1) if _OUTSIDE.search(line)]
+    return found
+
+
+def test_outside_reference_finder_sees_one(tmp_path):
+    # The references are spelled in pieces so that this file does not match itself.
+    design, shared, seed = ("design" + ".md").upper(), ".." + "/shared", "/".join(("shared", "seeds", "000.txt"))
+    subprocess.run(["git", "init", "-q"], cwd=tmp_path, check=True)
+    (tmp_path / "notes.md").write_text(f"See docs/physics.md.\nThe errata: {shared}/{design}\n")
+    (tmp_path / "code.py").write_text(f"# seed: {seed}\n")
+    (tmp_path / "figure.png").write_bytes(b"\x89PNG\0 " + design.encode())
+    (tmp_path / "untracked.md").write_text(design)
+    subprocess.run(["git", "add", "notes.md", "code.py", "figure.png"], cwd=tmp_path, check=True)
+    assert sorted(outside_references(tmp_path)) == [f"code.py:1: # seed: {seed}",
+                                                   f"notes.md:2: The errata: {shared}/{design}"]
+
+
+def test_no_file_points_outside_the_repository():
+    assert (ROOT / "docs" / "report_errata.md").is_file(), "the project's own notes are in docs/"
+    found = outside_references(ROOT)
+    assert not found, "files pointing outside the repository (move what they need into docs/):\n" + "\n".join(found)

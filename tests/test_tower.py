@@ -1,4 +1,4 @@
-"""Tests of jenga_gym.tower against DESIGN.md section 2 and the report's tower vertices."""
+"""Tests of jenga_gym.tower against docs/physics.md (the tower) and the report's tower vertices."""
 
 from __future__ import annotations
 
@@ -70,7 +70,7 @@ def test_block_defaults():
 def test_block_mass():
     b = BlockSpec()
     assert b.mass == pytest.approx(0.075 * 0.025 * 0.015 * 600.0, rel=1e-12)
-    assert b.mass * 1000 == pytest.approx(16.9, abs=0.05)  # DESIGN.md: 16.9 g
+    assert b.mass * 1000 == pytest.approx(16.9, abs=0.05)  # docs/physics.md: 16.9 g
     assert BlockSpec(density=1200.0).mass == pytest.approx(2 * b.mass, rel=1e-12)
     assert BlockSpec(length=0.15).mass == pytest.approx(2 * b.mass, rel=1e-12)
 
@@ -151,7 +151,7 @@ def test_layout_centre_and_footprint():
 
 def test_layout_default_gap_as_recommended():
     t = TowerLayout()
-    assert 0.0005 <= t.gap <= 0.001  # DESIGN.md: 0.5 to 1 mm between neighbours
+    assert 0.0005 <= t.gap <= 0.001  # docs/physics.md: 0.5 to 1 mm between neighbours
     assert t.pitch == pytest.approx(WIDTH + t.gap, abs=1e-15)
 
 

@@ -10,7 +10,7 @@ __all__ = ["PhysicsConfig"]
 
 @dataclass(frozen=True)
 class PhysicsConfig:
-    """How the PyBullet world is stepped (DESIGN.md section 3 has the measurements).
+    """How the PyBullet world is stepped (docs/physics.md has the measurements).
 
     :param time_step: physics step (s). 1/480 keeps a perfect 54-block tower within 0.75 mm
         over 10 s; 1/240 lets it creep 5 mm and is not offered below this.

@@ -70,7 +70,7 @@ class World:
         p.setPhysicsEngineParameter(
             fixedTimeStep=cfg.time_step,
             numSolverIterations=cfg.solver_iterations,
-            warmStartingFactor=1.0,  # needed for tall stacks (DESIGN.md section 3)
+            warmStartingFactor=1.0,  # needed for tall stacks (docs/physics.md)
             deterministicOverlappingPairs=1,
             physicsClientId=c,
         )
