@@ -1,16 +1,17 @@
-"""Helpers shared by ``train.py`` and ``python -m agents.evaluate``: command-line parsing and
-atomic file writes."""
+"""Helpers shared by the commands: command-line parsing, atomic file writes, and stopping on a signal."""
 
 from __future__ import annotations
 
 import argparse
 import os
-from collections.abc import Callable
+import signal
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import yaml
 
-__all__ = ["parse_env_kwargs", "EnvKwargsAction", "atomic_write"]
+__all__ = ["parse_env_kwargs", "EnvKwargsAction", "atomic_write", "signals_interrupt"]
 
 
 def atomic_write(path: Path, write: Callable[[Path], object]) -> None:
@@ -19,6 +20,19 @@ def atomic_write(path: Path, write: Callable[[Path], object]) -> None:
     tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp{path.suffix}")
     write(tmp)
     os.replace(tmp, path)
+
+
+@contextmanager
+def signals_interrupt() -> Iterator[None]:
+    """Within the block, SIGINT and SIGTERM raise KeyboardInterrupt, as a terminal's Ctrl-C does, so a kill by
+    PID stops a command as cleanly as Ctrl-C. SIGINT is set explicitly: a shell starts a background job with
+    SIGINT ignored, and Python then keeps it ignored. The previous handlers come back afterwards."""
+    previous = {sig: signal.signal(sig, signal.default_int_handler) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
 
 
 def parse_env_kwargs(items: list[str] | None) -> dict:

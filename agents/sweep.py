@@ -57,7 +57,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from agents.cli import atomic_write
+from agents.cli import atomic_write, signals_interrupt
 from agents.distributed import RayConnectionError, TaskError, add_ray_argument, ray_map, ray_runtime
 from agents.policies import ALGOS
 from agents.recording import DEMO_SETTINGS
@@ -783,16 +783,14 @@ def main(argv: list[str] | None = None) -> int:
             parser.error(str(exc))
         for spec in runs:
             print(f"{spec.algo} seed {spec.seed}: {spec.folder} ({spec.state()})", file=sys.stderr)
-        previous = signal.signal(signal.SIGTERM, signal.default_int_handler)  # a kill stops the runs as Ctrl-C does
         try:
-            results = run_sweep(runs, demo_jobs, args.ray_address, progress=not args.no_progress)
+            with signals_interrupt():  # a kill by PID stops the runs as Ctrl-C does
+                results = run_sweep(runs, demo_jobs, args.ray_address, progress=not args.no_progress)
         except (RayConnectionError, TaskError) as exc:
             parser.exit(2, f"error: {exc}\n")
         except KeyboardInterrupt:
             parser.exit(130, "\ninterrupted: the runs were stopped (train.py saves on SIGTERM); run the same "
                              "command again to continue them\n")
-        finally:
-            signal.signal(signal.SIGTERM, previous)
         failed = [r for r in results if r["returncode"] != 0 or r["state"] != "finished"]
     elif train_args:
         parser.error(f"--summarize-only takes no train.py flags, got {' '.join(train_args)}")

@@ -9,6 +9,8 @@ folders the test writes itself; one tiny sweep end to end with the real train.py
 from __future__ import annotations
 
 import json
+import signal
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -74,7 +76,7 @@ if seed in behaviour.get("wait_for_sigterm", []):  # a long run: stops (and "sav
 
     signal.signal(signal.SIGTERM, stop)
     (run / "running").write_text("")
-    time.sleep(60)
+    time.sleep(300)
     sys.exit(4)
 progress = run / "progress.yml"
 done = yaml.safe_load(progress.read_text())["num_timesteps"] if progress.exists() else 0
@@ -254,6 +256,9 @@ def test_sweep_over_a_local_ray_runtime(tmp_path, fake_train, capsys, monkeypatc
     assert [int(ep.infos["start_layers"][0]) for ep in load_demos(str(tmp_path / "demos" / "top"))] == [17, 17]
 
 
+_GRACE = 120  # s: the longest a cancelled run may take to stop; the stand-in's long run sleeps 300 s
+
+
 def test_ctrl_c_stops_running_runs_cleanly(tiny_conf, tmp_path, fake_train):
     from agents.distributed import ray_map
     from agents.sweep import train_one
@@ -273,12 +278,44 @@ def test_ctrl_c_stops_running_runs_cleanly(tiny_conf, tmp_path, fake_train):
         raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
-        ray_map(train_one, runs, "local:2", on_result=interrupt, progress=False, cancel_grace=30)
-    assert time.monotonic() - raised_at[0] < 20  # stopped at once, not after the 30 s grace (or the run's 60 s)
+        ray_map(train_one, runs, "local:2", on_result=interrupt, progress=False, cancel_grace=_GRACE)
+    # Stopped by the SIGTERM, not by the end of the grace: the stand-in would otherwise sleep on past it. The
+    # bound is the grace itself, which holds on a loaded machine (a 20 s bound failed at 31.5 s under training).
+    assert time.monotonic() - raised_at[0] < _GRACE
     assert (long_run / "stopped_by_sigterm").read_text() == "saved"
     session = yaml.safe_load((long_run / "sweep_timing.yml").read_text())["sessions"][-1]
     assert session["returncode"] == 0 and session["action"] == "started"
     assert run_state(long_run, ENV) == "unstarted"  # the stand-in saves no model: the next sweep restarts it
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_a_signal_to_the_sweeps_pid_stops_its_runs(sig, tiny_conf, tmp_path, fake_train):
+    _behave(fake_train, wait_for_sigterm=[0])
+    driver = tmp_path / "sweep_with_stand_in.py"
+    driver.write_text("import sys\nfrom agents import sweep\n"
+                      f"sweep.default_train_command = lambda: {fake_train!r}\nsys.exit(sweep.main(sys.argv[1:]))\n")
+    folder = tmp_path / "s"
+    # Started with SIGINT ignored, as a shell starts a background job (`jenga-sweep ... &`): the sweep takes it all
+    # the same, and a signal to its own PID (not to a terminal's process group) reaches it.
+    proc = subprocess.Popen([sys.executable, str(driver), "--algo", "sac", "--seeds", "0", "-f", str(folder),
+                             "--no-progress", "-conf", str(tiny_conf)], cwd=tmp_path, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))
+    run = run_folder(folder, "sac", ENV, 0)
+    try:
+        deadline = time.monotonic() + _GRACE
+        while not (run / "running").exists() and proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.2)
+        assert (run / "running").exists(), proc.stderr.read() if proc.poll() is not None else "no run started"
+        proc.send_signal(sig)
+        _, err = proc.communicate(timeout=_GRACE)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == 130 and "interrupted: the runs were stopped" in err
+    assert (run / "stopped_by_sigterm").read_text() == "saved"
+    assert yaml.safe_load((run / "sweep_timing.yml").read_text())["sessions"][-1]["returncode"] == 0
 
 
 # -- demonstrations --------------------------------------------------------------------------------

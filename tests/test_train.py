@@ -42,13 +42,18 @@ EPISODE_STEPS = 40
 ALGOS = ("sac", "td3", "ddpg", "tqc", "ppo")
 
 
+# What a shipped entry may carry that a tiny run must not inherit: the demonstrations (hundreds of expert
+# episodes recorded first), what needs them, and every evaluation setting (a shipped sac.yml ends each run with
+# 20 whole 54-block builds, 15-30 s each: that made this file take 18 minutes).
+_COSTLY_SETTINGS = ("demos", "pretrain_epochs", "hold_actor_steps", "bc_steps", "chain_eval", "eval_episodes")
+
+
 def _tiny_hyperparams(algo: str, **extra) -> dict:
-    """The repository's entry for ``algo``, shrunk."""
+    """The repository's entry for ``algo``, shrunk, without its demonstrations and evaluations."""
     hp = yaml.safe_load((REPO / "hyperparams" / f"{algo}.yml").read_text())[ENV]
     hp["env_kwargs"] = {**hp.get("env_kwargs", {}), "steps_per_block": EPISODE_STEPS}
     hp["policy_kwargs"] = {**hp.get("policy_kwargs", {}), "net_arch": [32, 32]}
-    hp.pop("demos", None)  # the repository's entries record hundreds of expert episodes first
-    for key in ("pretrain_epochs", "hold_actor_steps", "bc_steps"):  # they need the demonstrations
+    for key in _COSTLY_SETTINGS:
         hp.pop(key, None)
     if algo == "ppo":
         hp.update(n_steps=64, batch_size=32, n_epochs=2)
@@ -102,6 +107,15 @@ def trained(log_folder, yamls):
         return runs[algo]
 
     return get
+
+
+@pytest.mark.parametrize("algo", ALGOS)
+def test_tiny_configs_build_no_tower_and_chain_nothing(algo, yamls, tmp_path):
+    config = _config(*_args(algo, tmp_path, yamls[algo]))
+    assert config.chain_eval.tower_every == 0 and config.chain_eval.episodes == 0
+    assert config.eval_episodes == 1 and config.final_eval_episodes == 0 and config.demos is None
+    shipped = yaml.safe_load((REPO / "hyperparams" / f"{algo}.yml").read_text())[ENV]
+    assert not set(_COSTLY_SETTINGS) & set(yaml.safe_load(yamls[algo].read_text())[ENV]), shipped.keys()
 
 
 # -- every algorithm ---------------------------------------------------------------------------------
