@@ -9,6 +9,14 @@
   goes to Minari's local store, ``ROOT/ID/data/``, with ``ROOT`` = ``root`` / ``--root``, else
   ``$MINARI_DATASETS_PATH``, else ``~/.minari/datasets``, and ``minari.load_dataset(ID)`` opens it.
 
+**Dataset id** (the ``dataset_id`` of ``metadata.json``): for a folder, Minari's ``namespace/name-vN``
+made from the folder's name (:func:`folder_dataset_id`): namespace ``jenga``, the name with ``_`` (and
+anything but letters, digits and ``-``) as ``-``, version 0 unless the name ends in ``-vN``;
+``out/demos/dart_cartesian_chain6`` is ``jenga/dart-cartesian-chain6-v0``. ``dataset_id``
+(``--dataset-id``) gives another (:func:`check_dataset_id`). The folder opens with
+``minari.MinariDataset(PATH/data)`` (:func:`open_dataset`), or, copied to ``ROOT/ID``, with
+``minari.load_dataset(ID)``; ``recover_environment()`` makes the environment it was recorded in.
+
 Episode ``e`` (``T`` steps; ``A`` = 5 in cartesian, 6 in joint action mode) holds:
 
 ===============================  ==========  =======  =============================================
@@ -23,7 +31,9 @@ infos/expert_action              (T+1, A)    float32  only with DART ``noise``: 
 rewards                          (T,)        float64  r_t returned by step t
 terminations, truncations        (T,)        bool     of step t (a kept episode ends terminated)
 infos/<key>                      (T+1,)      see      the reset's info, then each step's
-episode attributes               -           -        seed, options/start_layers (if set)
+episode metadata                 -           -        ``seed`` (the reset's), ``options`` (the reset
+                                                      options, if any: ``start_layers``), ``id``,
+                                                      ``total_steps``
 ===============================  ==========  =======  =============================================
 
 ``infos`` keys (:data:`INFO_KEYS`): ``is_success``, ``collapsed``, ``block_settled``, ``block_held``
@@ -34,7 +44,10 @@ equals ``env.compute_reward(achieved_goal[t+1], desired_goal[t+1], info[t+1])``;
 reward reads only the goals (the dense one also ``reach_distance``).
 
 The episodes are recorded by :mod:`agents.recording`; :func:`load_demos` returns them as Minari
-``EpisodeData`` objects and :func:`to_transitions` flattens them into arrays.
+``EpisodeData`` objects and :func:`to_transitions` flattens them into arrays. ``EpisodeData`` holds no
+seed: :func:`episode_metadata` (Minari's ``storage.get_episode_metadata``) and :func:`episode_seeds` read
+the episode metadata, so that ``env.reset(seed=m["seed"], options=m.get("options"))`` starts episode ``m``
+again.
 """
 
 from __future__ import annotations
@@ -51,10 +64,14 @@ from typing import Any
 import gymnasium as gym
 import minari
 import numpy as np
+from minari.dataset.minari_dataset import parse_dataset_id
 from minari.storage import get_dataset_path
 
-__all__ = ["INFO_KEYS", "is_dataset_id", "check_destination", "write_dataset", "open_dataset", "load_demos",
+__all__ = ["INFO_KEYS", "NAMESPACE", "is_dataset_id", "check_dataset_id", "folder_dataset_id", "dataset_id_for",
+           "check_destination", "write_dataset", "open_dataset", "load_demos", "episode_metadata", "episode_seeds",
            "as_episodes", "to_transitions"]
+
+NAMESPACE = "jenga"  # of the dataset id of a folder (module docstring)
 
 # Scalar info entries kept per step, with their stored dtype.
 INFO_KEYS: dict[str, type] = {
@@ -104,9 +121,43 @@ def _minari_root(root: str | os.PathLike | None) -> Iterator[None]:
             os.environ["MINARI_DATASETS_PATH"] = old
 
 
-def _path_dataset_id(path: Path) -> str:
-    name = re.sub(r"[^-\w]", "_", path.name) or "demos"
-    return name if re.search(r"-v\d+$", name) else f"{name}-v0"
+def check_dataset_id(dataset_id: str) -> str:
+    """``dataset_id`` if it is a Minari dataset id ``(namespace/)name-vN`` (Minari's own parser decides).
+
+    :raise ValueError: it is not, naming it
+    """
+    text = str(dataset_id)
+    try:
+        parse_dataset_id(text)  # TypeError: no -vN (Minari's parser needs the version)
+    except (ValueError, TypeError):
+        raise ValueError(f"dataset id {text!r} is not a Minari dataset id: expected (namespace/)name-vN with a "
+                         f"namespace of two or more characters from letters, digits, '-', '_' and '/', a name of "
+                         f"letters, digits, '-' and '_', and a version N, e.g. {NAMESPACE}/dart-cartesian-chain6-v0"
+                         ) from None
+    return text
+
+
+def folder_dataset_id(path: str | os.PathLike) -> str:
+    """The dataset id of a dataset written to the folder ``path`` (module docstring):
+    ``out/demos/dart_cartesian_chain6`` gives ``jenga/dart-cartesian-chain6-v0``."""
+    name = re.sub(r"(?:[^-\w]|_)+", "-", Path(path).name).strip("-") or "demos"
+    return check_dataset_id(f"{NAMESPACE}/{name}" + ("" if re.search(r"-v\d+$", name) else "-v0"))
+
+
+def dataset_id_for(path_or_id: str | os.PathLike, dataset_id: str | None = None) -> str:
+    """The id a dataset written to ``path_or_id`` gets: ``path_or_id`` itself when it is an id, else
+    ``dataset_id`` when given, else :func:`folder_dataset_id`.
+
+    :raise ValueError: ``dataset_id`` is not a Minari dataset id, or differs from the id ``path_or_id``
+    """
+    if dataset_id is not None:
+        check_dataset_id(dataset_id)
+    if is_dataset_id(path_or_id):
+        if dataset_id is not None and dataset_id != str(path_or_id):
+            raise ValueError(f"dataset id {dataset_id!r} contradicts the destination, the Minari dataset id "
+                             f"{str(path_or_id)!r}: give one of them")
+        return check_dataset_id(str(path_or_id))
+    return dataset_id if dataset_id is not None else folder_dataset_id(Path(path_or_id).expanduser().resolve())
 
 
 def _is_dataset_folder(path: Path) -> bool:
@@ -135,10 +186,11 @@ def check_destination(path_or_id: str | os.PathLike, root: str | os.PathLike | N
 
 
 def write_dataset(path_or_id: str | os.PathLike, root: str | os.PathLike | None, overwrite: bool, buffers: list,
-                  env: gym.Env, **metadata) -> tuple[str, str]:
+                  env: gym.Env, dataset_id: str | None = None, **metadata) -> tuple[str, str]:
     """Write Minari ``EpisodeBuffer`` s as a dataset (a folder is built beside its place, then moved in).
 
     :param env: the environment they were recorded in (its spec goes into the metadata)
+    :param dataset_id: the dataset's id for a folder (default :func:`folder_dataset_id`; :func:`dataset_id_for`)
     :param metadata: further ``minari.create_dataset_from_buffers`` arguments (``algorithm_name``, ...)
     :return: (dataset folder, dataset id)
     """
@@ -149,8 +201,8 @@ def write_dataset(path_or_id: str | os.PathLike, root: str | os.PathLike | None,
             minari.create_dataset_from_buffers(dataset_id=dataset_id, buffer=buffers, env=env,
                                                data_format="hdf5", **metadata)
 
+    dataset_id = dataset_id_for(path_or_id, dataset_id)
     if is_dataset_id(path_or_id):
-        dataset_id = str(path_or_id)
         with _minari_root(root):
             if overwrite and get_dataset_path(dataset_id).exists():
                 minari.delete_dataset(dataset_id)
@@ -159,7 +211,6 @@ def write_dataset(path_or_id: str | os.PathLike, root: str | os.PathLike | None,
     # A folder: build the dataset in a scratch store beside it, then move it into place.
     path = Path(path_or_id).expanduser().resolve()
     path.parent.mkdir(parents=True, exist_ok=True)
-    dataset_id = _path_dataset_id(path)
     scratch = path.parent / f".{path.name}.tmp-{os.getpid()}"
     try:
         with _minari_root(scratch):
@@ -194,6 +245,18 @@ def open_dataset(path_or_id: str | os.PathLike, root: str | os.PathLike | None =
 def load_demos(path_or_id: str | os.PathLike, root: str | os.PathLike | None = None) -> list:
     """All episodes of a dataset as Minari ``EpisodeData`` (arrays as in the module docstring)."""
     return list(open_dataset(path_or_id, root).iterate_episodes())
+
+
+def episode_metadata(path_or_id: str | os.PathLike, root: str | os.PathLike | None = None) -> list[dict]:
+    """The episode metadata of a dataset, in episode order: ``seed`` (the reset's), ``options`` (the reset
+    options, when there were any), ``id``, ``total_steps`` (Minari's ``storage.get_episode_metadata``)."""
+    dataset = open_dataset(path_or_id, root)
+    return list(dataset.storage.get_episode_metadata(dataset.episode_indices))
+
+
+def episode_seeds(path_or_id: str | os.PathLike, root: str | os.PathLike | None = None) -> list[int]:
+    """The reset seed of every episode of a dataset, in episode order (a recording's ``Recording.seeds``)."""
+    return [int(meta["seed"]) for meta in episode_metadata(path_or_id, root)]
 
 
 def as_episodes(demos, root: str | os.PathLike | None = None) -> list:

@@ -28,6 +28,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--episodes", type=int, required=True, help="episodes to keep")
     parser.add_argument("--output", default=DEFAULT_OUTPUT,
                         help=f"dataset folder, or a Minari dataset id namespace/name-vN (default {DEFAULT_OUTPUT})")
+    parser.add_argument("--dataset-id", metavar="NAMESPACE/NAME-vN",
+                        help="the dataset id of a dataset written to a folder (default from the folder's name: "
+                             "out/demos/dart_cartesian_chain6 is jenga/dart-cartesian-chain6-v0)")
     parser.add_argument("--root", help="Minari's local store for a dataset id (default $MINARI_DATASETS_PATH "
                                        "or ~/.minari/datasets)")
     parser.add_argument("--env-kwargs", nargs="*", action=EnvKwargsAction, default={}, metavar="KEY:VALUE",
@@ -61,7 +64,8 @@ def record_from_argv(argv: list[str] | None = None) -> Recording:
         rec = record_demos(args.episodes, args.env_kwargs, args.seed, args.action_mode, only_success=not args.all,
                            path_or_id=args.output, progress=not args.no_progress, root=args.root,
                            max_attempts=args.max_attempts, overwrite=args.overwrite, noise=args.noise,
-                           suction_flip=args.suction_flip, ray_address=args.ray_address, learner=args.learner)
+                           suction_flip=args.suction_flip, ray_address=args.ray_address, learner=args.learner,
+                           dataset_id=args.dataset_id)
     except TaskError as exc:  # an attempt raised on Ray: nothing was written
         parser.exit(1, f"error: {exc}\n")
     except (ValueError, FileExistsError, FileNotFoundError, RuntimeError, RayConnectionError) as exc:

@@ -4,7 +4,8 @@
 ``predict``) and writes what it kept with :func:`agents.dataset.write_dataset` (the format is in
 :mod:`agents.dataset`). Episode attempt ``i`` uses seed ``seed + i`` and the reset options of
 :func:`agents.evaluate.episode_options` (with ``start_layers`` "random", attempt ``i`` starts on
-layer ``i mod (max + 1)``), exactly as the evaluation runs them. A failed attempt is skipped
+layer ``i mod (max + 1)``), exactly as the evaluation runs them; each kept episode's seed and reset
+options are its Minari episode metadata (:func:`agents.dataset.episode_metadata`). A failed attempt is skipped
 (unless ``only_success=False``, ``--all``) and recording goes on with the next seed until N
 episodes are kept, or ``max_attempts`` (default ``max(2 N, N + 20)``) is spent.
 
@@ -49,7 +50,7 @@ from minari.data_collector import EpisodeBuffer
 from tqdm import tqdm
 
 import jenga_gym  # noqa: F401  (registers the environment)
-from agents.dataset import INFO_KEYS, check_destination, write_dataset
+from agents.dataset import INFO_KEYS, check_destination, dataset_id_for, write_dataset
 from agents.distributed import check_ray_address, ray_map, ray_runtime
 from agents.policies import load_policy
 from agents.rollout import episode_options, run_episode
@@ -277,7 +278,7 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
                  root: str | os.PathLike | None = None, max_attempts: int | None = None, overwrite: bool = False,
                  policy=None, env_id: str = ENV_ID, noise: float = 0.0,
                  suction_flip: float = 0.0, ray_address: str | None = None,
-                 learner: str | os.PathLike | None = None) -> Recording:
+                 learner: str | os.PathLike | None = None, dataset_id: str | None = None) -> Recording:
     """Record ``n_episodes`` episodes of the scripted expert (or ``policy``) as a Minari dataset.
 
     :param env_kwargs: keyword arguments of the environment (as ``--env-kwargs``)
@@ -289,6 +290,8 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
         are kept; False keeps the first ``n_episodes`` whatever they achieved
     :param path_or_id: a folder path, or a Minari dataset id ``(namespace/)name-vN``
         (:mod:`agents.dataset`)
+    :param dataset_id: the id of a dataset written to a folder (default from the folder's name:
+        ``out/demos/dart_cartesian_chain6`` is ``jenga/dart-cartesian-chain6-v0``; :mod:`agents.dataset`)
     :param progress: show a progress bar on stderr
     :param root: Minari's local store for a dataset id (default ``$MINARI_DATASETS_PATH`` or
         ``~/.minari/datasets``); unused for a folder path
@@ -303,7 +306,9 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
         state; not with ``noise`` or ``suction_flip``
     :param ray_address: run the attempts as Ray tasks there (an :func:`agents.distributed.check_ray_address`
         value; module docstring); the same dataset as without
-    :return: what was written
+    :return: what was written (``seeds``: each kept episode's reset seed, also in its episode metadata,
+        :func:`agents.dataset.episode_seeds`)
+    :raise ValueError: a bad setting, e.g. ``dataset_id`` not a Minari dataset id (before anything runs)
     :raise agents.distributed.TaskError: with ``ray_address``, an attempt raised (nothing is written)
     """
     if isinstance(n_episodes, bool) or not isinstance(n_episodes, (int, np.integer)) or n_episodes < 1:
@@ -320,6 +325,7 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
     if ray_address is not None:
 
         ray_address = check_ray_address(ray_address)
+    dataset_id = dataset_id_for(path_or_id, dataset_id)
     check_destination(path_or_id, root, overwrite)
 
     given = policy
@@ -371,7 +377,7 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
                        f"{'successful ' if only_success else ''}episodes of {attempts} attempted "
                        f"(seeds {seed}..{seed + attempts - 1}, {successes} successful); env kwargs {env_kwargs}")
         path, dataset_id = write_dataset(path_or_id, root, overwrite, buffers, env.env,  # gym.make's spec
-                                         algorithm_name=name, description=description)
+                                         dataset_id=dataset_id, algorithm_name=name, description=description)
     finally:
         env.close()
     return Recording(path=path, dataset_id=dataset_id, episodes=len(buffers),

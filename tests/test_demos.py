@@ -4,16 +4,27 @@ behaviour cloning (agents.cloning), the command line (agents.demos)."""
 from __future__ import annotations
 
 import json
+import shutil
 from pathlib import Path
 
 import gymnasium as gym
+import minari
 import numpy as np
 import pytest
 import torch
 
 import jenga_gym  # noqa: F401
 from agents.cloning import demo_labels, fill_replay_buffer, pretrain_policy
-from agents.dataset import load_demos, to_transitions
+from agents.dataset import (
+    check_dataset_id,
+    dataset_id_for,
+    episode_metadata,
+    episode_seeds,
+    folder_dataset_id,
+    load_demos,
+    open_dataset,
+    to_transitions,
+)
 from agents.demos import record_from_argv
 from agents.recording import NoisyPolicy, record_demos
 from agents.scripted import ScriptedExpert
@@ -37,7 +48,7 @@ class FailsFirstEpisode:
 
 @pytest.fixture(scope="module")
 def recorded(tmp_path_factory):
-    path = tmp_path_factory.mktemp("demos") / "demos"
+    path = tmp_path_factory.mktemp("demos") / "expert_single_block"
     rec = record_demos(3, seed=10, path_or_id=path, progress=False, policy=FailsFirstEpisode())
     return rec, load_demos(path)
 
@@ -94,6 +105,66 @@ def test_failures_kept_when_asked(with_failure):
     assert (rec.episodes, rec.attempts, rec.successes) == (2, 2, 1)
     assert len(failed) == 200 and failed.truncations[-1] and not failed.terminations.any()
     assert not failed.infos["is_success"].any() and ok.infos["is_success"][-1]
+
+
+# -- the dataset id, and the episodes' seeds in their metadata -------------------------------------
+def test_dataset_id_of_a_folder_is_namespaced(recorded, tmp_path):
+    rec, _ = recorded
+    assert rec.dataset_id == "jenga/expert-single-block-v0"
+    data = Path(rec.path) / "data"
+    assert json.loads((data / "metadata.json").read_text())["dataset_id"] == rec.dataset_id
+    # Minari opens the folder by path, parses the id and recovers the environment.
+    dataset = minari.MinariDataset(str(data))
+    assert (dataset.id, dataset.spec.namespace, dataset.spec.dataset_name, dataset.spec.version) == (
+        rec.dataset_id, "jenga", "expert-single-block", 0)
+    assert dataset.total_episodes == 3 and dataset.total_steps == rec.transitions
+    env = dataset.recover_environment()
+    try:
+        assert env.spec.id == "JengaTower-v0"
+    finally:
+        env.close()
+    # Copied into a Minari store under its id, minari.load_dataset opens it.
+    store = tmp_path / "store"
+    shutil.copytree(rec.path, store / rec.dataset_id)
+    assert open_dataset(rec.dataset_id, root=store).total_steps == rec.transitions
+
+
+def test_dataset_id_of_a_store_dataset(with_failure):
+    rec, _ = with_failure
+    root = Path(rec.path).parents[1]  # the store: ROOT/jenga/mixed-v0
+    dataset = open_dataset("jenga/mixed-v0", root=root)  # minari.load_dataset
+    assert rec.dataset_id == dataset.id == "jenga/mixed-v0"
+    dataset.recover_environment().close()
+    assert episode_seeds("jenga/mixed-v0", root=root) == rec.seeds == [0, 1]
+
+
+def test_dataset_id_rules():
+    assert folder_dataset_id("out/demos/dart_cartesian_chain6") == "jenga/dart-cartesian-chain6-v0"
+    assert folder_dataset_id("out/demos/chain_6-v3") == "jenga/chain-6-v3"  # its own version kept
+    assert folder_dataset_id("out/my demos.2") == "jenga/my-demos-2-v0"
+    assert dataset_id_for("out/demos/dart_x") == "jenga/dart-x-v0"
+    assert dataset_id_for("out/demos/dart_x", "lab/dart-x-v4") == "lab/dart-x-v4"
+    assert dataset_id_for("lab/dart-x-v4") == dataset_id_for("lab/dart-x-v4", "lab/dart-x-v4") == "lab/dart-x-v4"
+    for bad in ("jenga/no-version", "a/one-letter-namespace-v0", "with space-v0", "jenga/x-v0/"):
+        with pytest.raises(ValueError, match=f"dataset id '{bad}' is not a Minari dataset id"):
+            check_dataset_id(bad)
+    with pytest.raises(ValueError, match="contradicts the destination"):
+        dataset_id_for("lab/dart-x-v4", "lab/dart-x-v5")
+
+
+def test_episode_seeds_in_the_metadata_start_each_episode_again(recorded):
+    rec, episodes = recorded
+    assert episode_seeds(rec.path) == rec.seeds == [11, 12, 13]
+    metadata = episode_metadata(rec.path)
+    assert [m["options"]["start_layers"] for m in metadata] == [1, 2, 3]
+    env = gym.make("JengaTower-v0")  # a fresh one: the same as the recording's
+    try:
+        for meta, ep in zip(reversed(metadata), reversed(episodes), strict=True):  # any order
+            obs, _ = env.reset(seed=meta["seed"], options=meta["options"])
+            for key, value in obs.items():
+                np.testing.assert_array_equal(value, ep.observations[key][0], err_msg=key)
+    finally:
+        env.close()
 
 
 def test_transitions(recorded):
@@ -171,9 +242,11 @@ def test_cli(tmp_path, capsys):
     out = tmp_path / "cli"
     args = ["--episodes", "1", "--output", str(out), "--env-kwargs", "start_layers:0", "--action-mode", "joint",
             "--no-progress"]
-    rec = record_from_argv(args)
+    rec = record_from_argv([*args, "--dataset-id", "lab/cli-joint-v2"])
     printed = capsys.readouterr().out
-    assert f"wrote 1 successful episodes ({rec.transitions} transitions) to {out}" in printed
+    assert f"wrote 1 successful episodes ({rec.transitions} transitions) to {out} (dataset id lab/cli-joint-v2)" \
+        in printed
+    assert open_dataset(out).id == "lab/cli-joint-v2"
     assert "recording: 1/1 episodes successful (100.0%)" in printed
     (ep,) = load_demos(out)
     assert ep.actions.shape == (rec.transitions, 6) and ep.infos["start_layers"][0] == 0
@@ -183,6 +256,9 @@ def test_cli(tmp_path, capsys):
     with pytest.raises(SystemExit) as exc:  # a negative noise level is refused, not ignored
         record_from_argv(["--episodes", "1", "--output", str(tmp_path / "neg"), "--noise", "-0.1", "--no-progress"])
     assert exc.value.code == 2 and "noise must be a finite number >= 0, got -0.1" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exc:  # a dataset id Minari would not take, named
+        record_from_argv(["--episodes", "1", "--output", str(tmp_path / "id"), "--dataset-id", "jenga/demos"])
+    assert exc.value.code == 2 and "dataset id 'jenga/demos' is not a Minari dataset id" in capsys.readouterr().err
     with pytest.raises(ValueError, match="contradicts"):
         record_demos(1, {"action_mode": "joint"}, action_mode="cartesian", path_or_id=tmp_path / "x", progress=False)
 
@@ -280,6 +356,7 @@ def test_recording_on_ray_writes_the_serial_dataset(tmp_path, capsys):
     assert f"seeds 0..{serial.attempts - 1}" in capsys.readouterr().out
     assert (on_ray.episodes, on_ray.attempts, on_ray.successes, on_ray.seeds, on_ray.transitions) == (
         serial.episodes, serial.attempts, serial.successes, serial.seeds, serial.transitions)
+    assert episode_seeds(tmp_path / "ray") == episode_seeds(tmp_path / "serial") == serial.seeds
     expected, got = load_demos(tmp_path / "serial"), load_demos(tmp_path / "ray")
     assert [ep.id for ep in got] == [ep.id for ep in expected] == [0, 1, 2]
     for a, b in zip(expected, got, strict=True):
