@@ -18,7 +18,7 @@ import sys
 
 from agents.cli import EnvKwargsAction
 from agents.distributed import RayConnectionError, TaskError, add_ray_argument
-from agents.recording import DEFAULT_OUTPUT, Recording, record_demos
+from agents.recording import DEFAULT_OUTPUT, Recording, demo_settings, record_demos
 
 __all__ = ["build_parser", "main"]
 
@@ -61,11 +61,10 @@ def record_from_argv(argv: list[str] | None = None) -> Recording:
     if args.max_attempts is not None and args.max_attempts < args.episodes:
         parser.error(f"--max-attempts must be >= --episodes, got {args.max_attempts}")
     try:
-        rec = record_demos(args.episodes, args.env_kwargs, args.seed, args.action_mode, only_success=not args.all,
+        rec = record_demos(args.episodes, args.env_kwargs, action_mode=args.action_mode, only_success=not args.all,
                            path_or_id=args.output, progress=not args.no_progress, root=args.root,
-                           max_attempts=args.max_attempts, overwrite=args.overwrite, noise=args.noise,
-                           suction_flip=args.suction_flip, ray_address=args.ray_address, learner=args.learner,
-                           dataset_id=args.dataset_id)
+                           max_attempts=args.max_attempts, overwrite=args.overwrite, ray_address=args.ray_address,
+                           dataset_id=args.dataset_id, **demo_settings(args))
     except TaskError as exc:  # an attempt raised on Ray: nothing was written
         parser.exit(1, f"error: {exc}\n")
     except (ValueError, FileExistsError, FileNotFoundError, RuntimeError, RayConnectionError) as exc:

@@ -36,11 +36,13 @@ each attempt afresh there.
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
 import os
 import sys
 import warnings
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -57,12 +59,30 @@ from agents.rollout import episode_options, run_episode
 from agents.scripted import ScriptedExpert
 from jenga_gym import ENV_ID
 
-__all__ = ["DEFAULT_OUTPUT", "DEMO_SETTINGS", "LearnerActs", "NoisyPolicy", "Recording", "record_demos"]
+__all__ = ["DEFAULT_OUTPUT", "DEMO_SETTINGS", "LearnerActs", "NoisyPolicy", "Recording", "demo_settings",
+           "record_demos"]
 
 DEFAULT_OUTPUT = "out/demos"
 # The recording settings a YAML demos entry may give: record_demos' keyword arguments, and (dashed) the flags
-# of python -m agents.demos.
+# of python -m agents.demos. demo_settings turns either into record_demos' keyword arguments.
 DEMO_SETTINGS = ("noise", "suction_flip", "seed", "learner")
+
+
+def demo_settings(source: Mapping[str, Any] | argparse.Namespace) -> dict[str, Any]:
+    """The :data:`DEMO_SETTINGS` that ``source`` gives, as :func:`record_demos` keyword arguments.
+
+    :param source: a YAML ``demos:`` entry (a mapping: the keys it has), or the parsed flags of
+        ``python -m agents.demos`` (``--noise``, ``--suction-flip``, ``--seed``, ``--learner``: those not None)
+    :return: ``{setting: value}``, in :data:`DEMO_SETTINGS` order; a setting not given is left out, so it
+        takes :func:`record_demos`' default
+    """
+    if isinstance(source, argparse.Namespace):
+        given = {k: getattr(source, k) for k in DEMO_SETTINGS if getattr(source, k, None) is not None}
+    elif isinstance(source, Mapping):
+        given = {k: source[k] for k in DEMO_SETTINGS if k in source}
+    else:
+        raise TypeError(f"demo settings come from a demos entry (a mapping) or parsed flags, got {source!r}")
+    return given
 
 
 @dataclass

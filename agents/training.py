@@ -338,11 +338,11 @@ def _load_or_record_one(spec: str | dict, env_kwargs: dict, ray_address: str | N
     training's) when the path does not exist yet, its attempts on Ray when ``ray_address`` is given."""
     # Minari and the recorder (PyBullet, the expert) only when demonstrations are used.
     from agents.dataset import load_demos
-    from agents.recording import DEMO_SETTINGS, record_demos
+    from agents.recording import demo_settings, record_demos
 
     path = str(spec["path"]) if isinstance(spec, dict) else str(spec)
     if isinstance(spec, dict) and not Path(path).exists():
-        record = {k: spec[k] for k in DEMO_SETTINGS if k in spec}
+        record = demo_settings(spec)
         record_env = {**env_kwargs, **spec.get("env_kwargs", {})}
         print(f"recording {spec['episodes']} expert episodes into {path} ({record}, env {record_env})", flush=True)
         rec = record_demos(int(spec["episodes"]), record_env, only_success=False, path_or_id=path,

@@ -3,6 +3,7 @@ behaviour cloning (agents.cloning), the command line (agents.demos)."""
 
 from __future__ import annotations
 
+import inspect
 import json
 import shutil
 from pathlib import Path
@@ -25,8 +26,8 @@ from agents.dataset import (
     open_dataset,
     to_transitions,
 )
-from agents.demos import record_from_argv
-from agents.recording import NoisyPolicy, record_demos
+from agents.demos import build_parser, record_from_argv
+from agents.recording import DEMO_SETTINGS, NoisyPolicy, demo_settings, record_demos
 from agents.scripted import ScriptedExpert
 
 torch.set_num_threads(1)
@@ -165,6 +166,25 @@ def test_episode_seeds_in_the_metadata_start_each_episode_again(recorded):
                 np.testing.assert_array_equal(value, ep.observations[key][0], err_msg=key)
     finally:
         env.close()
+
+
+# -- the recording settings: one place for a YAML demos entry and the flags ----------------------
+def test_demo_settings_of_a_demos_entry_and_of_the_flags():
+    entry = {"path": "out/demos/x", "episodes": 5, "noise": 0.5, "learner": "m.zip", "env_kwargs": {"a": 1}}
+    assert demo_settings(entry) == {"noise": 0.5, "learner": "m.zip"}
+    assert demo_settings({"path": "p", "episodes": 1}) == {}
+    parser = build_parser()
+    args = parser.parse_args(["--episodes", "1", "--noise", "0.5", "--suction-flip", "0.1", "--seed", "7"])
+    assert demo_settings(args) == {"noise": 0.5, "suction_flip": 0.1, "seed": 7}
+    assert demo_settings(parser.parse_args(["--episodes", "1", "--learner", "m.zip"]))["learner"] == "m.zip"
+    # Every setting is a flag (the dashed name, as agents.sweep writes it) defaulting to record_demos' default.
+    defaults = inspect.signature(record_demos).parameters
+    flags = {action.dest: action for action in parser._actions}
+    for key in DEMO_SETTINGS:
+        assert "--" + key.replace("_", "-") in flags[key].option_strings
+        assert flags[key].default == defaults[key].default, key
+    with pytest.raises(TypeError):
+        demo_settings(["noise"])
 
 
 def test_transitions(recorded):
