@@ -325,17 +325,20 @@ def demo_entries(demos: str | dict | list | None) -> list[str | dict]:
     return entries
 
 
-def load_or_record_demos(demos: str | dict | list, env_kwargs: dict, ray_address: str | None = None) -> list:
+def load_or_record_demos(demos: str | dict | list, env_kwargs: dict, ray_address: str | None = None,
+                         progress: bool = True) -> list:
     """The demonstration episodes of every dataset of ``demos`` (:func:`demo_entries`), pooled."""
     return [episode for entry in demo_entries(demos)
-            for episode in _load_or_record_one(entry, env_kwargs, ray_address)]
+            for episode in _load_or_record_one(entry, env_kwargs, ray_address, progress)]
 
 
-def _load_or_record_one(spec: str | dict, env_kwargs: dict, ray_address: str | None = None) -> list:
+def _load_or_record_one(spec: str | dict, env_kwargs: dict, ray_address: str | None = None,
+                        progress: bool = True) -> list:
     """The demonstration episodes of ``spec``: a dataset path, or (from the YAML) ``{path: ...,
     episodes: N, noise: S, suction_flip: P, seed: K, learner: MODEL, env_kwargs: {...}}``, the dataset
     recorded first with those settings (every episode kept, DART noise or DAgger; ``env_kwargs`` over the
-    training's) when the path does not exist yet, its attempts on Ray when ``ray_address`` is given."""
+    training's) when the path does not exist yet, its attempts on Ray when ``ray_address`` is given, with
+    a progress bar on stderr when ``progress``."""
     # Minari and the recorder (PyBullet, the expert) only when demonstrations are used.
     from agents.dataset import load_demos
     from agents.recording import demo_settings, record_demos
@@ -346,7 +349,7 @@ def _load_or_record_one(spec: str | dict, env_kwargs: dict, ray_address: str | N
         record_env = {**env_kwargs, **spec.get("env_kwargs", {})}
         print(f"recording {spec['episodes']} expert episodes into {path} ({record}, env {record_env})", flush=True)
         rec = record_demos(int(spec["episodes"]), record_env, only_success=False, path_or_id=path,
-                           ray_address=ray_address, **record)
+                           progress=progress, ray_address=ray_address, **record)
         print(f"recorded {rec.transitions} transitions, {rec.success_rate:.0%} of the episodes successful", flush=True)
     demos = load_demos(path)
     print(f"demonstrations: {len(demos)} episodes from {path}", flush=True)
@@ -428,7 +431,7 @@ class Experiment:
         from agents.dataset import to_transitions  # Minari: only with demonstrations
 
         start = time.perf_counter()
-        demos = load_or_record_demos(config.demos, config.env_kwargs, config.ray_address)
+        demos = load_or_record_demos(config.demos, config.env_kwargs, config.ray_address, progress=config.progress)
         data = to_transitions(demos)  # once, for the cloning and the anchor
         if not config.resume:
             self._seed_and_clone(demos, data)

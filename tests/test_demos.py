@@ -187,6 +187,20 @@ def test_demo_settings_of_a_demos_entry_and_of_the_flags():
         demo_settings(["noise"])
 
 
+def test_training_path_records_without_a_bar_when_progress_is_off(tmp_path, capfd):
+    from agents.training import load_or_record_demos
+
+    env_kwargs = {"start_layers": MAX_LAYERS}
+    quiet = load_or_record_demos({"path": str(tmp_path / "quiet"), "episodes": 1, "seed": 3}, env_kwargs,
+                                 progress=False)
+    out, err = capfd.readouterr()
+    assert len(quiet) == 1 and "recording 1 expert episodes" in out and "({'seed': 3}" in out
+    assert "demos:" not in err and "ep/s" not in err and "\r" not in err
+    # The bar the flag turns off: on by default.
+    load_or_record_demos({"path": str(tmp_path / "bar"), "episodes": 1, "seed": 3}, env_kwargs)
+    assert "demos: 100%" in capfd.readouterr().err
+
+
 def test_transitions(recorded):
     _, episodes = recorded
     tr = to_transitions(episodes)
