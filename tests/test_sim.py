@@ -208,6 +208,25 @@ def test_scene_reset_rejects_bad_block_count():
         scene.close()
 
 
+@pytest.mark.parametrize("keep_world", [True, False])
+def test_pybullet_counts_every_body_after_a_reset(keep_world):
+    """The pre-built layers are made in one batched call; PyBullet's client still knows every body:
+    the arm, the table, the 12 blocks of 4 layers and the feeder's block (the second reset of a kept
+    world removes and remakes them)."""
+    env = JengaTowerEnv(start_layers=4, physics={"keep_world": keep_world})
+    try:
+        scene = env.scene
+        c = scene.world.client
+        for seed in (0, 1):
+            env.reset(seed=seed)
+            bodies = {scene.arm.body, scene.world.table, *scene.blocks.bodies}
+            assert len(bodies) == 1 + 1 + 12 + 1
+            assert p.getNumBodies(physicsClientId=c) == len(bodies)
+            assert {p.getBodyUniqueId(i, physicsClientId=c) for i in range(len(bodies))} == bodies
+    finally:
+        env.close()
+
+
 # --------------------------------------------------------------------------- suction
 
 

@@ -100,6 +100,9 @@ class Blocks:
         collision, visual = self._shape()
         bodies = p.createMultiBody(self.spec.mass, collision, visual, batchPositions=positions.tolist(),
                                    useMaximalCoordinates=True, physicsClientId=c)
+        # The client learns of only the last body of a batch: without a sync, getNumBodies (and
+        # getBodyUniqueId) miss the others. The sync only reads the server's list of bodies.
+        p.syncBodyInfo(physicsClientId=c)
         first = len(self.bodies)
         for body, pos, yaw in zip(bodies, positions.tolist(), yaws.tolist(), strict=True):
             p.resetBasePositionAndOrientation(body, pos, p.getQuaternionFromEuler((0, 0, yaw)), physicsClientId=c)
