@@ -553,6 +553,28 @@ def test_unfreeze_all_restores_mass_and_inertia():
         scene.close()
 
 
+def test_a_release_wakes_every_block_once(monkeypatch):
+    """The release wakes the tower: each block, frozen or not, gets one wake-up call."""
+    scene, _ = new_scene(built=15)
+    try:
+        block = scene.present_block_in_cup(inverse_kinematics((0.0, 0.2, 0.2), None), 0.3)
+        assert scene.blocks.frozen and scene.suction.held == block
+        wakes = []
+        change_dynamics = p.changeDynamics
+
+        def counting(body, link, **kwargs):
+            if kwargs.get("activationState") == p.ACTIVATION_STATE_WAKE_UP:
+                wakes.append(body)
+            return change_dynamics(body, link, **kwargs)
+
+        monkeypatch.setattr(p, "changeDynamics", counting)
+        scene.step(scene.arm.goal, False)
+        assert scene.suction.held is None and scene.blocks.frozen == set()
+        assert sorted(wakes) == sorted(scene.blocks.bodies)
+    finally:
+        scene.close()
+
+
 def test_loose_block_next_to_the_tower_is_not_frozen():
     scene, rng = new_scene(built=12)  # 4 layers
     try:

@@ -156,12 +156,12 @@ class Blocks:
                 self._frozen_pose[i] = p.getBasePositionAndOrientation(self.bodies[i], physicsClientId=c)
 
     def unfreeze_all(self) -> None:
-        """Every block dynamic and awake again, with its true mass and inertia."""
+        """Every block dynamic again, with its true mass and inertia; still asleep until
+        :meth:`wake` (or contact) wakes it."""
         c = self.world.client
         mass, inertia = self.spec.mass, self.spec.inertia
         for i in sorted(self.frozen):
             p.setCollisionFilterGroupMask(self.bodies[i], -1, _DEFAULT_GROUP, _ALL, physicsClientId=c)
-            p.changeDynamics(self.bodies[i], -1, mass=mass, localInertiaDiagonal=inertia,
-                             activationState=p.ACTIVATION_STATE_WAKE_UP, physicsClientId=c)
+            p.changeDynamics(self.bodies[i], -1, mass=mass, localInertiaDiagonal=inertia, physicsClientId=c)
         self.frozen = set()
         self._frozen_pose = {}

@@ -236,9 +236,10 @@ class JengaScene:
         self.tower_blocks.add(index)
 
     def _wake_tower(self) -> None:
-        """Every block dynamic and awake (frozen or asleep, by Bullet or by ``_sleep_resting``)."""
+        """Every block dynamic and awake (frozen or asleep, by Bullet or by ``_sleep_resting``),
+        each woken once."""
         if self.blocks.frozen:
-            self.blocks.unfreeze_all()
+            self.blocks.unfreeze_all()  # dynamic again, still asleep
         self.blocks.wake()
         self.settling = True
 
