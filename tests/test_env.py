@@ -183,6 +183,10 @@ def test_observation_fields_are_consistent():
         np.testing.assert_array_equal(top[3:, 0], 0.0)
         assert np.abs(top[:3, 1:]).max() < 1e-3
         assert np.linalg.norm(obs_field(o, "joint_velocities")) < 0.05
+        # The vacuum switched on 0.3 m above the table: on, nothing held.
+        obs, _, _, _, info = env.step(np.r_[np.zeros(4), 1.0])
+        np.testing.assert_array_equal(obs_field(obs["observation"], "suction_on_held"), [1.0, 0.0])
+        assert not info["block_held"]
     finally:
         env.close()
 
@@ -962,6 +966,9 @@ def test_start_held_curriculum():
         assert info["block_held"] and obs_field(obs["observation"], "suction_on_held").tolist() == [1.0, 1.0]
         above = -obs_field(obs["observation"], "slot_minus_block")
         assert np.hypot(*above[:2]) <= 0.0285 and 0.02 <= above[2] <= 0.065
+        # The vacuum switched off: the block is released.
+        obs, _, _, _, info = env.step(np.r_[np.zeros(4), -1.0])
+        assert not info["block_held"] and obs_field(obs["observation"], "suction_on_held").tolist() == [0.0, 0.0]
         obs, info = env.reset(seed=3, options={"start_held": False})
         assert not info["block_held"]
         assert obs_field(obs["observation"], "block_position")[0] < -0.2  # at the feeder

@@ -239,8 +239,8 @@ def test_vacuum_far_from_blocks_holds_nothing():
         # Pressing the cup on the table with the vacuum on seals nothing either.
         drive(scene, np.array([-0.1, 0.2, 0.0]), True, max_steps=60)
         assert tool(scene)[2] < 0.003
-        assert scene.suction.held is None
-        np.testing.assert_array_equal(scene.suction.state(), [1.0, 0.0])
+        # The vacuum stays on with nothing held (the observation's suction_on_held, [1, 0]).
+        assert scene.suction.on and scene.suction.held is None
         assert block_position(scene, b)[2] == pytest.approx(H / 2, abs=5e-4)
     finally:
         scene.close()
@@ -271,8 +271,7 @@ def test_pick_carry_release():
         drive(scene, top + [0, 0, 0.04], True)
         assert scene.suction.held is None  # vacuum on just above the block: not yet
         drive(scene, top + [0, 0, -0.004], True, max_steps=60, stop_when_held=True)
-        assert scene.suction.held == b
-        np.testing.assert_array_equal(scene.suction.state(), [1.0, 1.0])
+        assert scene.suction.on and scene.suction.held == b  # suction_on_held [1, 1]
         offset = block_position(scene, b) - tool(scene)
         assert np.hypot(*offset[:2]) < 0.002  # sealed near the centre of the top face
         # Carried: the block follows the tool up and across. (The offset above was read while the cup

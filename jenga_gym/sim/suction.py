@@ -118,7 +118,3 @@ class Suction:
         if self._constraint < 0:
             return None
         return np.array(p.getConstraintState(self._constraint, physicsClientId=self.arm.world.client)[:3])
-
-    def state(self) -> np.ndarray:
-        """(vacuum on, block held) as floats."""
-        return np.array([float(self.on), float(self.held is not None)])
