@@ -69,12 +69,11 @@ class World:
         cfg = self.physics
         p.setPhysicsEngineParameter(
             fixedTimeStep=cfg.time_step,
-            numSolverIterations=cfg.solver_iterations,
             warmStartingFactor=1.0,  # needed for tall stacks (docs/physics.md)
             deterministicOverlappingPairs=1,
             physicsClientId=c,
         )
-        self._solver_iterations = cfg.solver_iterations
+        self.restart()  # the solver's iterations and the clock
         p.setGravity(0, 0, -cfg.gravity, physicsClientId=c)
         self._table_shapes = (
             p.createCollisionShape(p.GEOM_BOX, halfExtents=TABLE_HALF_EXTENTS, physicsClientId=c),
@@ -82,7 +81,6 @@ class World:
                                 physicsClientId=c),
         )
         self.table = -1
-        self.sim_time = 0.0
 
     def add_table(self) -> None:
         """Put the table in (its top is z = 0)."""
@@ -101,7 +99,8 @@ class World:
             self.table = -1
 
     def restart(self) -> None:
-        """A kept world's clock and solver settings back to their start (the bodies stay)."""
+        """The clock and the solver's iterations back to their start: a kept world's reset (the bodies
+        stay), and part of :meth:`reset`."""
         p.setPhysicsEngineParameter(numSolverIterations=self.physics.solver_iterations, physicsClientId=self.client)
         self._solver_iterations = self.physics.solver_iterations
         self.sim_time = 0.0
