@@ -187,8 +187,12 @@ class JengaTowerEnv(gym.Env):
     reward_placed    0 when it counts, else -1   1 when it counts, else 0
     ===============  ==========================  =================================
 
-    **Starting state** (``reset(seed, options)``). Every reset builds a fresh PyBullet world, so an
-    episode depends only on the arguments, the seed and the options:
+    **Starting state** (``reset(seed, options)``). The PyBullet world and the arm are made at the
+    first reset and kept (``PhysicsConfig.keep_world``, on in every preset): each reset removes every
+    block and the table, makes the table and the start layers' blocks anew (in one batched call), and
+    puts the arm's joints, servo command, the suction and the solver settings back to their start;
+    with ``keep_world`` off every reset builds a fresh world. Either way the reset world is the same
+    whatever ran before, so an episode depends only on the arguments, the seed and the options:
 
     - the arm at its home pose, at rest: the tool pointing down 0.30 m above the table at
       (-0.09, 0.24) m, between the feeder and the tower, q5 = 0; the vacuum off;
