@@ -22,6 +22,7 @@ from agents.cli import EnvKwargsAction
 from agents.video import check_video_path, make_video_env, record_video
 from jenga_gym.envs.jenga_tower import ACTION_SCALES, obs_field
 from jenga_gym.kinematics import ArmSpec, UnreachableError, inverse_kinematics, q5_for_heading
+from jenga_gym.sim.config import is_finite_number
 from jenga_gym.tower import TowerLayout
 
 __all__ = ["ExpertSettings", "ScriptedExpert", "main"]
@@ -108,21 +109,18 @@ class ExpertSettings:
                     raise ValueError(f"ExpertSettings.grasp_headings must be an int in [1, 3600], got {value!r}")
             elif name == "release_band":
                 band = tuple(value)
-                if not (len(band) == 2 and all(_is_finite(v) for v in band) and -0.01 <= band[0] < band[1] <= 0.01):
+                if not (len(band) == 2 and all(is_finite_number(v) for v in band)
+                        and -0.01 <= band[0] < band[1] <= 0.01):
                     raise ValueError(f"ExpertSettings.release_band must be (low, high) with -0.01 <= low < high "
                                      f"<= 0.01 m, got {value!r}")
                 object.__setattr__(self, name, (float(band[0]), float(band[1])))
             elif name in self._ANGLES:
-                if not (_is_finite(value) and 0.0 < value <= math.pi / 2):
+                if not (is_finite_number(value) and 0.0 < value <= math.pi / 2):
                     raise ValueError(f"ExpertSettings.{name} must be an angle in (0, pi/2] rad, got {value!r}")
-            elif not (_is_finite(value) and 0.0 <= value <= 0.5):
+            elif not (is_finite_number(value) and 0.0 <= value <= 0.5):
                 raise ValueError(f"ExpertSettings.{name} must be a distance in [0, 0.5] m, got {value!r}")
         if self.slow_step <= 0.0:
             raise ValueError(f"ExpertSettings.slow_step must be > 0 m, got {self.slow_step!r}")
-
-
-def _is_finite(value) -> bool:
-    return isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(value)
 
 
 def _wrap(angle: float) -> float:

@@ -3,9 +3,16 @@
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
 
-__all__ = ["PhysicsConfig"]
+__all__ = ["PhysicsConfig", "is_finite_number"]
+
+
+def is_finite_number(value) -> bool:
+    """A real, finite number: an int or a float, numpy's too (a bool is not one here); the first
+    half of a setting's range check."""
+    return isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(value)
 
 
 @dataclass(frozen=True)

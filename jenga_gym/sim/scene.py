@@ -10,7 +10,7 @@ import numpy as np
 from jenga_gym.kinematics import ArmSpec
 from jenga_gym.sim.arm import Arm
 from jenga_gym.sim.blocks import Blocks
-from jenga_gym.sim.config import PhysicsConfig
+from jenga_gym.sim.config import PhysicsConfig, is_finite_number
 from jenga_gym.sim.suction import Suction
 from jenga_gym.sim.world import World
 from jenga_gym.tower import TowerLayout
@@ -25,13 +25,6 @@ _SETTLE_TIME = 0.05  # s of physics letting a pre-built tower's contacts form
 # m around a held block inside which another body brings back the full solver iterations:
 # more than a control step's travel at full speed (0.36 m/s x 1/24 s = 15 mm).
 _FREE_AIR_MARGIN = 0.02
-
-
-def _is_finite(value) -> bool:
-    """A real, finite number (a bool is not one here)."""
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        return False
-    return math.isfinite(value)
 
 
 @dataclass(frozen=True)
@@ -50,10 +43,11 @@ class FeederConfig:
     jitter_yaw: float = math.radians(15.0)
 
     def __post_init__(self) -> None:
-        if not (_is_finite(self.jitter_xy) and 0.0 <= self.jitter_xy <= 0.03):
+        if not (is_finite_number(self.jitter_xy) and 0.0 <= self.jitter_xy <= 0.03):
             raise ValueError(f"feeder jitter_xy must be in [0, 0.03] m, got {self.jitter_xy!r}")
-        if not (_is_finite(self.jitter_yaw) and 0.0 <= self.jitter_yaw <= math.radians(45)):
-            shown = f"{math.degrees(self.jitter_yaw)!r} deg" if _is_finite(self.jitter_yaw) else repr(self.jitter_yaw)
+        finite_yaw = is_finite_number(self.jitter_yaw)
+        if not (finite_yaw and 0.0 <= self.jitter_yaw <= math.radians(45)):
+            shown = f"{math.degrees(self.jitter_yaw)!r} deg" if finite_yaw else repr(self.jitter_yaw)
             raise ValueError(f"feeder jitter_yaw must be in [0, 45] deg, got {shown}")
         try:
             position = tuple(float(v) for v in self.position)
@@ -63,7 +57,7 @@ class FeederConfig:
             raise ValueError(f"feeder position must be two finite numbers (m), got {self.position!r}")
         # A list (as JSON gives) becomes a tuple: the config stays immutable and hashable.
         object.__setattr__(self, "position", position)
-        if not _is_finite(self.yaw):
+        if not is_finite_number(self.yaw):
             raise ValueError(f"feeder yaw must be a finite angle (rad), got {self.yaw!r}")
 
 
@@ -90,7 +84,7 @@ class JengaScene:
     def __init__(self, spec: ArmSpec | None = None, layout: TowerLayout | None = None,
                  physics: PhysicsConfig | None = None, feeder: FeederConfig | None = None, gui: bool = False,
                  rest_speed: float = 0.005):
-        if not (_is_finite(rest_speed) and 0.0 < rest_speed <= 0.1):
+        if not (is_finite_number(rest_speed) and 0.0 < rest_speed <= 0.1):
             raise ValueError(f"rest_speed must be in (0, 0.1] m/s, got {rest_speed!r}")
         self.spec = spec or ArmSpec()
         self.layout = layout or TowerLayout()
