@@ -24,6 +24,7 @@ import numpy as np
 
 from agents.cli import atomic_write
 from agents.runs import read_evaluations
+from jenga_gym.extras import exits_on_missing_extra
 from jenga_gym.stats import DEFAULT_REPS, seed_curve_band
 
 __all__ = ["load_curve", "expand_runs", "curves_figure", "main"]
@@ -95,6 +96,7 @@ def curves_figure(groups: dict[str, list[tuple[np.ndarray, np.ndarray]]], expert
     return fig
 
 
+@exits_on_missing_extra
 def main(argv: list[str] | None = None) -> int:
     """``python -m agents.curves`` / ``jenga-curves``. :return: 0 (bad arguments exit with 2)"""
     parser = argparse.ArgumentParser(prog="python -m agents.curves", description=__doc__.splitlines()[0])

@@ -19,6 +19,7 @@ import sys
 from agents.cli import EnvKwargsAction
 from agents.distributed import RayConnectionError, TaskError, add_ray_argument
 from agents.recording import DEFAULT_OUTPUT, Recording, demo_settings, record_demos
+from jenga_gym.extras import exits_on_missing_extra
 
 __all__ = ["build_parser", "main"]
 
@@ -76,6 +77,7 @@ def record_from_argv(argv: list[str] | None = None) -> Recording:
     return rec
 
 
+@exits_on_missing_extra
 def main(argv: list[str] | None = None) -> int:
     """``python -m agents.demos`` / ``jenga-demos``. :return: the exit code, 0 (bad arguments exit with 2)"""
     record_from_argv(argv)

@@ -52,6 +52,8 @@ from typing import Any, TypeVar
 
 from tqdm import tqdm
 
+from jenga_gym.extras import require
+
 __all__ = ["LOCAL", "AUTO", "RayConnectionError", "TaskError", "check_ray_address", "parse_ray_address",
            "add_ray_argument", "ray_runtime", "ray_map"]
 
@@ -128,7 +130,9 @@ def check_ray_address(text: str) -> str:
 
 
 def parse_ray_address(text: str) -> str:
-    """:func:`check_ray_address` as an argparse ``type`` (its message as the usage error)."""
+    """:func:`check_ray_address` as an argparse ``type`` (its message as the usage error); without the ``ray``
+    extra, :class:`jenga_gym.extras.MissingExtra` before any work starts."""
+    require("ray", "--ray-address")
     try:
         return check_ray_address(text)
     except ValueError as exc:
@@ -224,6 +228,7 @@ def ray_runtime(address: str, connect_timeout: float = DEFAULT_CONNECT_TIMEOUT) 
     :raise RuntimeError: this function already runs a runtime of another address in this process
     """
 
+    require("ray", "--ray-address")
     import ray  # here, not at module import: heavy, and only needed with --ray-address
 
     global _running

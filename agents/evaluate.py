@@ -36,6 +36,7 @@ from agents.policies import ALGOS, RandomPolicy, load_policy
 from agents.rollout import EpisodeResult, episode_options, run_episode
 from agents.video import make_video_env, record_video
 from jenga_gym import ENV_ID
+from jenga_gym.extras import exits_on_missing_extra
 from jenga_gym.stats import wilson_interval
 
 __all__ = ["EpisodeResult", "run_episode", "evaluate", "summarize", "write_outputs", "wilson_interval", "main"]
@@ -270,6 +271,7 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+@exits_on_missing_extra
 def main(argv: list[str] | None = None) -> int:
     """``python -m agents.evaluate`` / ``jenga-evaluate``. :return: the exit code, 0 (bad arguments exit with 2)"""
     parser = build_parser()

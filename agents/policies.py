@@ -14,12 +14,14 @@ import numpy as np
 
 from agents.cli import atomic_write
 from agents.scripted import ScriptedExpert
+from jenga_gym.extras import exits_on_missing_extra, require
 
 __all__ = ["ALGOS", "RandomPolicy", "load_policy", "algo_of_model", "load_model", "export_model", "main"]
 
 
 def _algos() -> dict:
     # SB3 and torch load only when a model is: the scripted and random policies need neither.
+    require("train", "an SB3 model (loading, training or exporting one)")
     from sb3_contrib import TQC
     from stable_baselines3 import DDPG, PPO, SAC, TD3
 
@@ -159,6 +161,7 @@ def export_model(source: str | Path, destination: str | Path, algo: str | None =
     return destination
 
 
+@exits_on_missing_extra
 def main(argv: list[str] | None = None) -> int:
     """``python -m agents.policies SOURCE.zip DESTINATION.zip``: :func:`export_model`."""
     parser = argparse.ArgumentParser(

@@ -48,16 +48,15 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
-from minari.data_collector import EpisodeBuffer
 from tqdm import tqdm
 
 import jenga_gym  # noqa: F401  (registers the environment)
-from agents.dataset import INFO_KEYS, check_destination, dataset_id_for, write_dataset
 from agents.distributed import check_ray_address, ray_map, ray_runtime
 from agents.policies import load_policy
 from agents.rollout import episode_options, run_episode
 from agents.scripted import ScriptedExpert
 from jenga_gym import ENV_ID
+from jenga_gym.extras import require
 
 __all__ = ["DEFAULT_OUTPUT", "DEMO_SETTINGS", "LearnerActs", "NoisyPolicy", "Recording", "demo_settings",
            "record_demos"]
@@ -198,6 +197,9 @@ class _Recorder(gym.Wrapper):
 
     def buffer(self, episode_id: int, seed: int, options: dict | None):
         """The current episode as a Minari ``EpisodeBuffer`` (the arrays of :mod:`agents.dataset`)."""
+        from minari.data_collector import EpisodeBuffer  # Minari (the train extra) only once episodes are kept
+
+        from agents.dataset import INFO_KEYS
 
         def info_value(info: dict, key: str):
             value = info[key]
@@ -345,6 +347,9 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
     if ray_address is not None:
 
         ray_address = check_ray_address(ray_address)
+    require("train", "recording demonstrations (a Minari dataset)")
+    from agents.dataset import check_destination, dataset_id_for, write_dataset
+
     dataset_id = dataset_id_for(path_or_id, dataset_id)
     check_destination(path_or_id, root, overwrite)
 

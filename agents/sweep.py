@@ -60,11 +60,12 @@ import yaml
 from agents.cli import atomic_write, signals_interrupt
 from agents.distributed import RayConnectionError, TaskError, add_ray_argument, ray_map, ray_runtime
 from agents.policies import ALGOS
-from agents.recording import DEMO_SETTINGS
+from agents.recording import demo_settings
 from agents.runs import CONFIG, PROGRESS, model_file, read_block_outcomes, read_evaluations, write_yaml
 from agents.training import build_parser as build_train_parser
 from agents.training import demo_entries, load_hyperparams
 from jenga_gym import ENV_ID
+from jenga_gym.extras import exits_on_missing_extra, require
 from jenga_gym.stats import DEFAULT_REPS, seed_curve_band, seed_interval_estimates, wilson_interval
 
 __all__ = ["RunSpec", "DemoJob", "run_id", "run_folder", "run_state", "plan_sweep", "train_one", "record_demos_job",
@@ -297,7 +298,7 @@ class DemoJob:
     :param path: the dataset's path, as the YAML gives it (relative to ``cwd``)
     :param episodes: ``episodes`` of the entry
     :param env_kwargs: the training's environment arguments with the entry's ``env_kwargs`` over them
-    :param settings: the entry's recording settings (:data:`agents.recording.DEMO_SETTINGS`), where given
+    :param settings: the entry's recording settings (:func:`agents.recording.demo_settings`), where given
     :param cwd: working directory
     :param used_by: the algorithms whose runs load it
     """
@@ -314,9 +315,8 @@ class DemoJob:
         # The same recording as train.py's: every episode kept (--all), DART settings of the entry.
         cmd = [sys.executable, "-m", "agents.demos", "--episodes", str(self.episodes), "--all", "--output", self.path,
                "--no-progress"]
-        for key in DEMO_SETTINGS:
-            if key in self.settings:
-                cmd += ["--" + key.replace("_", "-"), str(self.settings[key])]
+        for key, value in self.settings.items():
+            cmd += ["--" + key.replace("_", "-"), str(value)]
         if self.env_kwargs:
             cmd += ["--env-kwargs", *(f"{k}:{json.dumps(v)}" for k, v in self.env_kwargs.items())]
         if ray_address is not None:
@@ -433,7 +433,7 @@ def _add_demo_job(jobs: dict[str, DemoJob], spec: dict, env_kwargs: dict, cwd: s
         raise SweepError(f"the demos entry for {spec['path']!r} ({algo}) has no 'episodes' to record")
     job = DemoJob(path=str(spec["path"]), episodes=int(spec["episodes"]),
                   env_kwargs={**env_kwargs, **spec.get("env_kwargs", {})},
-                  settings={k: spec[k] for k in DEMO_SETTINGS if k in spec}, cwd=cwd,
+                  settings=demo_settings(spec), cwd=cwd,
                   used_by=(algo,))
     key = str(Path(cwd, job.path).resolve())
     if key not in jobs:
@@ -763,6 +763,7 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+@exits_on_missing_extra
 def main(argv: list[str] | None = None) -> int:
     """``python -m agents.sweep``: the runs, then the summary (:func:`summarize_sweep`) of ``-f``.
 
@@ -771,6 +772,9 @@ def main(argv: list[str] | None = None) -> int:
 
     parser = build_parser()
     args, train_args = parser.parse_known_args(argv)
+    require("ray", "the sweep's interval estimates across seeds")
+    if not args.summarize_only:
+        require("train", "the sweep's training runs")
     if args.reps < 1:
         parser.error(f"--reps must be >= 1, got {args.reps}")
     failed = []

@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import argparse
 import importlib
-import signal
 import sys
 import time
 from dataclasses import dataclass
@@ -36,7 +35,7 @@ import numpy as np
 import yaml
 
 import jenga_gym  # noqa: F401  (registers JengaTower-v0, in subprocess workers too)
-from agents.cli import EnvKwargsAction, atomic_write
+from agents.cli import EnvKwargsAction, atomic_write, signals_interrupt
 from agents.distributed import add_ray_argument
 from agents.policies import ALGOS, algo_class
 from agents.runs import (
@@ -52,6 +51,7 @@ from agents.runs import (
     write_yaml,
 )
 from jenga_gym import ENV_ID
+from jenga_gym.extras import exits_on_missing_extra, require
 
 if TYPE_CHECKING:
     from importlib.resources.abc import Traversable
@@ -473,22 +473,23 @@ class Experiment:
         self._start_steps = model.num_timesteps
         remaining = self.config.n_timesteps - model.num_timesteps
         self._learn_start = time.perf_counter()
-        previous = signal.getsignal(signal.SIGTERM)
-        signal.signal(signal.SIGTERM, signal.default_int_handler)  # a kill saves like Ctrl-C
         try:
-            if remaining > 0:
-                model.learn(remaining, callback=self.callbacks, reset_num_timesteps=self.config.resume is None,
-                            progress_bar=self.config.progress, tb_log_name="tb")
-            elif not hasattr(model, "_logger"):  # no learn() (a clone-only run): the evaluation still logs
-                from stable_baselines3.common.logger import configure
-
-                model.set_logger(configure(str(self.run_folder / "tb" / "tb_1"), ["tensorboard"]))
+            with signals_interrupt():  # a kill saves like Ctrl-C
+                self._learn(remaining)
         except KeyboardInterrupt:
             self.interrupted = True
             print(f"\ninterrupted at {model.num_timesteps} steps: saving", flush=True)
-        finally:
-            signal.signal(signal.SIGTERM, previous)
         return self.interrupted
+
+    def _learn(self, remaining: int) -> None:
+        model = self.model
+        if remaining > 0:
+            model.learn(remaining, callback=self.callbacks, reset_num_timesteps=self.config.resume is None,
+                        progress_bar=self.config.progress, tb_log_name="tb")
+        elif not hasattr(model, "_logger"):  # no learn() (a clone-only run): the evaluation still logs
+            from stable_baselines3.common.logger import configure
+
+            model.set_logger(configure(str(self.run_folder / "tb" / "tb_1"), ["tensorboard"]))
 
     def save(self) -> None:
         """The model and replay buffer, ``progress.yml`` and this session's ``timing.yml``."""
@@ -629,7 +630,10 @@ def train_from_argv(argv: list[str] | None = None) -> Path:
         parser.exit(2, f"error: {exc}\n")
 
 
+@exits_on_missing_extra
 def main(argv: list[str] | None = None) -> int:
     """``python train.py`` / ``jenga-train``. :return: the exit code, 0 (bad arguments exit with 2)"""
+    if not {"-h", "--help"} & set(sys.argv[1:] if argv is None else argv):
+        require("train", "training")
     train_from_argv(argv)
     return 0

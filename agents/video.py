@@ -13,10 +13,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import gymnasium as gym
-import imageio.v2 as imageio
 
 from agents.rollout import EpisodeResult, run_episode
 from jenga_gym import ENV_ID
+from jenga_gym.extras import require
 
 __all__ = ["VIDEO_SUFFIXES", "RecordedEpisode", "check_video_path", "make_video_env", "record_video"]
 
@@ -36,10 +36,12 @@ class RecordedEpisode:
 
 
 def check_video_path(path: str | Path) -> Path:
-    """``path`` as a Path, or ``ValueError`` unless it ends in .gif or .mp4 (checked before any episode runs)."""
+    """``path`` as a Path, or ``ValueError`` unless it ends in .gif or .mp4, or :class:`jenga_gym.extras.MissingExtra`
+    without the ``video`` extra (checked before any episode runs)."""
     path = Path(path)
     if path.suffix.lower() not in VIDEO_SUFFIXES:
         raise ValueError(f"video path must end in .gif or .mp4, got {str(path)!r}")
+    require("video", "writing a video")
     return path
 
 
@@ -69,6 +71,8 @@ def record_video(policy, env: gym.Env, path: str | Path, seed: int, options: dic
     :param name: the policy's name in the result
     """
     path = check_video_path(path)
+    import imageio.v2 as imageio  # the video extra, checked by check_video_path
+
     if fps < 1 or (frame_every is not None and frame_every < 1):
         raise ValueError(f"fps and frame_every must be >= 1, got fps={fps}, frame_every={frame_every}")
     if env.render_mode != "rgb_array":

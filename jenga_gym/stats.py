@@ -20,6 +20,8 @@ from typing import Any
 
 import numpy as np
 
+from jenga_gym.extras import require
+
 __all__ = ["wilson_interval", "DEFAULT_REPS", "seed_interval_estimates", "seed_curve_band"]
 
 DEFAULT_REPS = 2000  # bootstrap resamples of each interval
@@ -63,6 +65,7 @@ def _seeded_global_rng(seed: int) -> Iterator[None]:
 def _rliable():
     """rliable's ``library`` and ``metrics`` modules (imported here: they take a second and pull in pandas),
     or an ImportError that says what to install."""
+    require("ray", "interval estimates across seeds (rliable)")
     try:
         from rliable import library, metrics
     except Exception as exc:  # arch 7 (rliable's bootstrap) fails at import under pandas 3 with a TypeError
