@@ -21,6 +21,8 @@ A reader never sees a half-written file (:func:`agents.cli.atomic_write`).
 
 from __future__ import annotations
 
+import os
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -30,11 +32,29 @@ import yaml
 from agents.cli import atomic_write
 
 __all__ = ["CONFIG", "EVALUATIONS", "next_run_folder", "model_file", "save_model", "write_yaml", "write_progress",
-           "evaluations_file", "read_evaluations", "read_block_outcomes", "write_evaluations"]
+           "evaluations_file", "read_evaluations", "read_block_outcomes", "write_evaluations", "portable_command"]
 
 CONFIG = "config.yml"
 EVALUATIONS = "evaluations.npz"
 PROGRESS = "progress.yml"
+
+
+def portable_command(argv: Sequence[str], root: str | Path | None = None) -> str:
+    """``argv`` as one line for a run's records, each absolute path inside ``root`` (default: the working
+    directory, normally the repository) written relative to it: a committed record names no folder of the
+    machine that made it. Paths outside ``root`` stay as they are."""
+    base = Path(root or os.getcwd()).resolve()
+
+    def portable(token: str) -> str:
+        path = Path(token)
+        if not path.is_absolute():
+            return token
+        try:
+            return Path(os.path.normpath(path)).relative_to(base).as_posix()  # not resolved: a venv's python is a link
+        except ValueError:
+            return token
+
+    return " ".join(portable(str(token)) for token in argv)
 
 
 def next_run_folder(log_folder: str | Path, algo: str, env_id: str, run_id: int | None = None) -> Path:

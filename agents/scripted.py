@@ -21,6 +21,7 @@ import numpy as np
 from agents.cli import EnvKwargsAction
 from agents.video import check_video_path, make_video_env, record_video
 from jenga_gym.envs.jenga_tower import ACTION_SCALES, obs_field
+from jenga_gym.extras import exits_on_missing_extra
 from jenga_gym.kinematics import ArmSpec, UnreachableError, inverse_kinematics, q5_for_heading
 from jenga_gym.sim.config import is_finite_number
 from jenga_gym.tower import TowerLayout
@@ -374,6 +375,7 @@ def _env_kwargs(parser: argparse.ArgumentParser, args: argparse.Namespace) -> di
     return kwargs
 
 
+@exits_on_missing_extra
 def main(argv: list[str] | None = None) -> int:
     """``python -m agents.scripted``: record one episode of the expert; prints what it did.
 

@@ -61,7 +61,15 @@ from agents.cli import atomic_write, signals_interrupt
 from agents.distributed import RayConnectionError, TaskError, add_ray_argument, ray_map, ray_runtime
 from agents.policies import ALGOS
 from agents.recording import demo_settings
-from agents.runs import CONFIG, PROGRESS, model_file, read_block_outcomes, read_evaluations, write_yaml
+from agents.runs import (
+    CONFIG,
+    PROGRESS,
+    model_file,
+    portable_command,
+    read_block_outcomes,
+    read_evaluations,
+    write_yaml,
+)
 from agents.training import build_parser as build_train_parser
 from agents.training import demo_entries, load_hyperparams
 from jenga_gym import ENV_ID
@@ -267,7 +275,8 @@ def train_one(spec: RunSpec) -> dict[str, Any]:
         returncode: int | None = None
         try:
             with open(spec.log, "a") as log:
-                log.write(f"\n=== {started.isoformat(timespec='seconds')} {action}: {' '.join(command)}\n")
+                line = portable_command(command, spec.cwd)
+                log.write(f"\n=== {started.isoformat(timespec='seconds')} {action}: {line}\n")
                 log.flush()
                 # Its own session: a Ctrl-C at the terminal reaches train.py only as the one SIGTERM sent below.
                 child = subprocess.Popen([*_launcher(), *command], cwd=spec.cwd, stdout=log, stderr=subprocess.STDOUT,

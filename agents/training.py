@@ -43,6 +43,7 @@ from agents.runs import (
     EVALUATIONS,
     model_file,
     next_run_folder,
+    portable_command,
     read_block_outcomes,
     read_evaluations,
     replay_buffer_file,
@@ -209,7 +210,7 @@ class TrainConfig:
                    hyperparams=hp, n_timesteps=setting("n_timesteps", args.n_timesteps),
                    n_envs=setting("n_envs", args.n_envs), seed=args.seed, demos=args.demos or hp.get("demos"),
                    pretrain_epochs=setting("pretrain_epochs", args.pretrain_epochs),
-                   eval_episodes=setting("eval_episodes", args.eval_episodes), command=" ".join(sys.argv),
+                   eval_episodes=setting("eval_episodes", args.eval_episodes), command=portable_command(sys.argv),
                    run_id=args.run_id, **session)
 
     @classmethod

@@ -25,7 +25,13 @@ torch.set_num_threads(1)
 import jenga_gym  # noqa: E402,F401
 from agents.evaluate import evaluate  # noqa: E402
 from agents.policies import load_model, load_policy  # noqa: E402
-from agents.runs import next_run_folder, read_block_outcomes, read_evaluations, write_evaluations  # noqa: E402
+from agents.runs import (  # noqa: E402
+    next_run_folder,
+    portable_command,
+    read_block_outcomes,
+    read_evaluations,
+    write_evaluations,
+)
 from agents.training import (  # noqa: E402
     DEFAULTS,
     OFF_POLICY,
@@ -244,6 +250,15 @@ def test_evaluations_file_round_trip_leaves_no_open_handle(tmp_path):
         gc.collect()
     assert not [w for w in caught if issubclass(w.category, ResourceWarning)]
     assert [p.name for p in tmp_path.iterdir()] == ["evaluations.npz"]  # the temporary was renamed over it
+
+
+def test_run_records_name_no_folder_of_this_machine(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    line = portable_command([str(tmp_path / ".venv" / "bin" / "python"), str(tmp_path / "train.py"), "-f",
+                             str(tmp_path / "logs" / "x"), "-conf", "/elsewhere/a.yml", "--seed", "3"])
+    assert line == ".venv/bin/python train.py -f logs/x -conf /elsewhere/a.yml --seed 3"
+    monkeypatch.setattr(sys, "argv", [str(tmp_path / "train.py"), "--algo", "sac"])
+    assert _config("--algo", "sac").command == "train.py --algo sac"  # what config.yml records
 
 
 def test_next_run_folder(tmp_path):

@@ -41,5 +41,5 @@ seed: 0
 demos: *id001
 pretrain_epochs: 40
 eval_episodes: 200
-command: /work/main/train.py --algo sac --env JengaTower-v0 --seed 0 -f /work/main/logs/sweeps/sac_joint
+command: train.py --algo sac --env JengaTower-v0 --seed 0 -f logs/sweeps/sac_joint
   --run-id 1 --no-progress -conf hyperparams/sac_joint.yml --final-eval-episodes 0
