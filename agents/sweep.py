@@ -70,8 +70,8 @@ from agents.runs import (
     read_evaluations,
     write_yaml,
 )
+from agents.training import TrainConfig, demo_entries
 from agents.training import build_parser as build_train_parser
-from agents.training import demo_entries, load_hyperparams
 from jenga_gym import ENV_ID
 from jenga_gym.extras import exits_on_missing_extra, require
 from jenga_gym.stats import DEFAULT_REPS, seed_curve_band, seed_interval_estimates, wilson_interval
@@ -407,28 +407,21 @@ def plan_sweep(algos: Sequence[str], seeds: Sequence[int], log_folder: str | Pat
     runs, demos = [], {}
     for algo in algos:
         args = parser.parse_args([*train_args, "--algo", algo, "--env", env_id])  # exits 2 on a bad flag
-        try:
-            hp = load_hyperparams(algo, env_id, args.hyperparams)
-        except (FileNotFoundError, ValueError) as exc:
-            raise SweepError(str(exc)) from None
-        env_kwargs = {**hp.get("env_kwargs", {}), **args.env_kwargs}
         if args.demos and not Path(cwd, args.demos).exists():
             raise SweepError(f"--demos {args.demos!r} does not exist")
-        demos_spec = args.demos or hp.get("demos")
-        try:
-            entries = demo_entries(demos_spec)
-        except ValueError as exc:
+        try:  # every run's settings as train.py will take them: one source of truth for the checks below
+            config = TrainConfig.from_args(args)
+        except (FileNotFoundError, ValueError) as exc:
             raise SweepError(str(exc)) from None
-        for entry in entries:
+        for entry in demo_entries(config.demos):
             if isinstance(entry, dict) and not Path(cwd, str(entry["path"])).exists():
-                _add_demo_job(demos, entry, env_kwargs, cwd, algo)
-        expected = _normalised({"algo": algo, "env": env_id, "env_kwargs": env_kwargs, "hyperparams": hp,
-                                "demos": demos_spec})
-        n_envs = int(args.n_envs or hp.get("n_envs", 1))
+                _add_demo_job(demos, entry, config.env_kwargs, cwd, algo)
+        settings = config.run_settings()
+        expected = _normalised({key: settings[key] for key in _IDENTITY_KEYS if key != "seed"})
         for seed in seeds:
             spec = RunSpec(algo=algo, env_id=env_id, seed=seed, log_folder=log_folder, train_args=tuple(train_args),
                            target_steps=args.n_timesteps, final_eval_episodes=args.final_eval_episodes,
-                           num_cpus=n_envs, command=tuple(command or ()), cwd=cwd)
+                           num_cpus=config.n_envs, command=tuple(command or ()), cwd=cwd)
             _check_same_experiment(spec, {**expected, "seed": seed})
             runs.append(spec)
     if command is None:

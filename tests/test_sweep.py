@@ -199,7 +199,8 @@ def test_rerun_skips_finished_resumes_interrupted_restarts_unstarted(tiny_conf, 
     assert {s: (r["action"], r["state"]) for s, r in second.items()} == {
         0: ("skipped", "finished"), 1: ("resumed", "finished"), 2: ("restarted", "finished")}
     log = Path(second[1]["log"]).read_text()
-    assert "resumed:" in log and f"--resume {run_folder(folder, 'sac', ENV, 1)}" in log
+    # The log names the run inside the working directory relative to it (no folder of this machine).
+    assert "resumed:" in log and f"--resume {run_folder(folder, 'sac', ENV, 1).relative_to(tmp_path)} " in log
     assert (folder / "sac" / f"{ENV}_3.abandoned-1" / "config.yml").exists()  # seed 2's first try, kept
     timing = yaml.safe_load((run_folder(folder, "sac", ENV, 1) / "sweep_timing.yml").read_text())
     assert [s["action"] for s in timing["sessions"]] == ["started", "resumed"]
