@@ -169,6 +169,13 @@ class SuccessEval(BaseCallback):
             save_model(self.model, self.run / "best_model.zip", with_buffer=False)
         return score
 
+    def evaluate_at(self, model) -> float:
+        """Evaluate ``model`` now, at its step count, outside SB3's ``learn`` (a clone-only run's evaluation, a
+        DAgger round's). :return: the selection score"""
+        self.init_callback(model)
+        self.num_timesteps = self._last = model.num_timesteps
+        return self.evaluate()
+
     def close(self) -> None:
         """Close the evaluation environments."""
         for env in (self.env, self.chain_env, self.tower_env):

@@ -66,7 +66,7 @@ CHECKOUT_HYPERPARAMS = Path(__file__).resolve().parent.parent / "hyperparams"
 DEFAULTS: dict[str, int] = {"n_timesteps": 100_000, "n_envs": 1, "pretrain_epochs": 0, "eval_episodes": 20}
 # Keys of a hyperparameter entry that are not arguments of the algorithm.
 _OWN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "demos", "pretrain_epochs", "torch_threads", "eval_episodes",
-             "hold_actor_steps", "bc_steps", "chain_eval")
+             "hold_actor_steps", "bc_steps", "chain_eval", "dagger")
 
 
 # -- hyperparameters -----------------------------------------------------------------------------
@@ -176,6 +176,10 @@ class TrainConfig:
                                         or self.run_id < 1):
             raise ValueError(f"run_id must be an int >= 1, got {self.run_id!r}")
         self.chain_eval  # noqa: B018  (a bad chain_eval entry is refused before a run folder is made)
+        if self.dagger.rounds and not (self.demos and self.pretrain_epochs > 0 and self.algo in OFF_POLICY):
+            raise ValueError(f"dagger rounds start from a clone: they need demonstrations, pretrain_epochs > 0 and an "
+                             f"off-policy algorithm {OFF_POLICY} (got demos {self.demos!r}, pretrain_epochs "
+                             f"{self.pretrain_epochs}, algo {self.algo!r})")
         demo_entries(self.demos)  # so is a bad demos entry
         if self.anchored and not self.demos:
             raise ValueError("hold_actor_steps and bc_steps need demonstrations: give --demos or a demos entry in "
@@ -257,6 +261,14 @@ class TrainConfig:
         from agents.callbacks import ChainEval  # imports SB3: not needed for --help
 
         return ChainEval.from_yaml(self.hyperparams.get("chain_eval"))
+
+    @property
+    def dagger(self):
+        """The DAgger rounds after the clone (:class:`agents.dagger.DaggerSettings`), from the YAML's ``dagger``
+        entry."""
+        from agents.dagger import DaggerSettings
+
+        return DaggerSettings.from_yaml(self.hyperparams.get("dagger"))
 
     @property
     def anchored(self) -> bool:
@@ -386,6 +398,7 @@ class Experiment:
         self.interrupted = False
         self._start_steps = 0
         self._learn_start = 0.0
+        self._pool: list = []  # the episodes cloned so far, for DAgger rounds
 
     # -- set-up --
     def setup(self) -> None:
@@ -427,7 +440,8 @@ class Experiment:
         """A new run's demonstrations seed the replay buffer and are cloned; the anchor (a resumed
         run's too) holds and anchors the actor to them. :return: the anchor callback, if any"""
         config = self.config
-        if not config.demos or not (config.anchored or not config.resume):  # a resumed run needs only the anchor
+        # A resumed run needs them only for the anchor or DAgger rounds.
+        if not config.demos or not (config.anchored or config.dagger.rounds or not config.resume):
             return []
         from agents.dataset import to_transitions  # Minari: only with demonstrations
 
@@ -436,6 +450,8 @@ class Experiment:
         data = to_transitions(demos)  # once, for the cloning and the anchor
         if not config.resume:
             self._seed_and_clone(demos, data)
+        if config.dagger.rounds:
+            self._pool = list(demos)
         callbacks = [self._anchor(data)] if config.anchored else []
         if not config.resume:
             write_yaml(self.run_folder / "demos_timing.yml",
@@ -469,28 +485,55 @@ class Experiment:
 
     # -- learning and saving --
     def learn(self) -> bool:
-        """Train up to ``n_timesteps``; Ctrl-C or SIGTERM stops it cleanly. :return: whether it was interrupted"""
+        """The DAgger rounds, if any, then train up to ``n_timesteps`` (the rounds' learner steps count toward
+        it); Ctrl-C or SIGTERM stops it cleanly. :return: whether it was interrupted"""
         model = self.model
         self._start_steps = model.num_timesteps
-        remaining = self.config.n_timesteps - model.num_timesteps
         self._learn_start = time.perf_counter()
         try:
             with signals_interrupt():  # a kill saves like Ctrl-C
-                self._learn(remaining)
+                self._dagger()
+                self._learn(self.config.n_timesteps - model.num_timesteps)
         except KeyboardInterrupt:
             self.interrupted = True
             print(f"\ninterrupted at {model.num_timesteps} steps: saving", flush=True)
         return self.interrupted
 
     def _learn(self, remaining: int) -> None:
-        model = self.model
         if remaining > 0:
-            model.learn(remaining, callback=self.callbacks, reset_num_timesteps=self.config.resume is None,
-                        progress_bar=self.config.progress, tb_log_name="tb")
-        elif not hasattr(model, "_logger"):  # no learn() (a clone-only run): the evaluation still logs
+            self.model.learn(remaining, callback=self.callbacks, reset_num_timesteps=self.config.resume is None,
+                             progress_bar=self.config.progress, tb_log_name="tb")
+        else:
+            self._ensure_logger()
+
+    def _ensure_logger(self) -> None:
+        """Outside learn() (a clone-only run, DAgger rounds) the evaluation still logs to TensorBoard."""
+        if not hasattr(self.model, "_logger"):
             from stable_baselines3.common.logger import configure
 
-            model.set_logger(configure(str(self.run_folder / "tb" / "tb_1"), ["tensorboard"]))
+            self.model.set_logger(configure(str(self.run_folder / "tb" / "tb_1"), ["tensorboard"]))
+
+    def _dagger(self) -> None:
+        """The YAML's DAgger rounds not yet done (:mod:`agents.dagger`): the clone is evaluated first, then the
+        model after every round, each saved as the run's model."""
+        from agents.dagger import DAGGER_FOLDER, dagger_round, rounds_done
+        from agents.dataset import load_demos
+
+        config, settings = self.config, self.config.dagger
+        done = len(rounds_done(self.run_folder))
+        if done >= settings.rounds:
+            return
+        self._ensure_logger()
+        if not self.evaluator.timesteps:  # the clone the rounds start from
+            self.evaluator.evaluate_at(self.model)
+        for r in range(done):  # a resumed run: the rounds already recorded are in its pool
+            self._pool.extend(load_demos(str(self.run_folder / DAGGER_FOLDER / f"round_{r}")))
+        for r in range(done, settings.rounds):
+            dagger_round(self.model, self._pool, settings, r, self.run_folder, config.env_kwargs, config.seed,
+                         config.ray_address, config.progress)
+            save_model(self.model, self.model_path, with_buffer=False)
+            write_progress(self.run_folder, self.model.num_timesteps)
+            self.evaluator.evaluate_at(self.model)
 
     def save(self) -> None:
         """The model and replay buffer, ``progress.yml`` and this session's ``timing.yml``."""
@@ -515,9 +558,7 @@ class Experiment:
         evaluator, model = self.evaluator, self.model
         try:
             if not self.interrupted and (not evaluator.timesteps or evaluator.timesteps[-1] != model.num_timesteps):
-                evaluator.init_callback(model)
-                evaluator.num_timesteps = model.num_timesteps
-                evaluator.evaluate()
+                evaluator.evaluate_at(model)
         finally:
             self.close_evaluator()
         if (self.run_folder / EVALUATIONS).exists():

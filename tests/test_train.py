@@ -420,6 +420,62 @@ def test_demo_anchor_from_the_yaml(demos, tmp_path, capsys):
     assert sorted(p.relative_to(tmp_path).as_posix() for p in tmp_path.glob("*/*_*")) == [f"sac/{ENV}_1"]
 
 
+_DAGGER = {"rounds": 2, "episodes": 1, "epochs": 1, "env_kwargs": {"blocks_per_episode": 1, "start_layers": 17}}
+
+
+def test_dagger_rounds_after_the_clone_and_their_resume(demos, tmp_path, monkeypatch, capsys):
+    from agents import dagger
+    from agents.dataset import load_demos
+    from agents.sweep import run_state
+
+    path, rec = demos
+    conf = _write_yaml(tmp_path / "sac.yml", _tiny_hyperparams("sac", dagger=_DAGGER))
+    real_round = dagger.dagger_round
+
+    def stop_in_round_1(model, pool, settings, round_index, *args, **kwargs):
+        if round_index == 1:
+            raise KeyboardInterrupt  # as Ctrl-C while the second round records
+        return real_round(model, pool, settings, round_index, *args, **kwargs)
+
+    monkeypatch.setattr(dagger, "dagger_round", stop_in_round_1)
+    argv = _args("sac", tmp_path, conf, 0, "--demos", str(path), "--pretrain-epochs", "1")
+    run = train_from_argv(argv)
+    out = capsys.readouterr().out
+    (first,) = dagger.rounds_done(run)
+    assert "[dagger] round 0: the policy completed" in out and "interrupted" in out
+    assert first["pool_transitions"] == rec.transitions + first["learner_steps"]
+    assert _progress(run) == first["learner_steps"] == load_model(run / f"{ENV}.zip").num_timesteps > 0
+    # The clone is evaluated at 0, the policy after round 0 at its learner's steps.
+    assert read_evaluations(run)[0] == [0, first["learner_steps"]]
+    assert run_state(run, ENV, 0, final_eval_episodes=0) == "partial"  # a round is missing
+    (episode,) = load_demos(str(run / "dagger" / "round_0"))
+    assert episode.infos["expert_action"].shape == (len(episode.actions) + 1, 5)  # the expert labelled each state
+    assert (run / "dagger" / "learner_0.zip").is_file()
+
+    monkeypatch.setattr(dagger, "dagger_round", real_round)
+    train_from_argv(["--resume", str(run), "--eval-freq", "0", "--final-eval-episodes", "0", "--no-progress"])
+    out = capsys.readouterr().out
+    first_again, second = dagger.rounds_done(run)
+    assert first_again == first and "[dagger] round 1:" in out and "round 0:" not in out
+    assert second["pool_transitions"] == first["pool_transitions"] + second["learner_steps"]  # round 0 reloaded
+    assert second["num_timesteps"] == first["learner_steps"] + second["learner_steps"] == _progress(run)
+    assert read_evaluations(run)[0] == [0, first["learner_steps"], second["num_timesteps"]]
+    assert run_state(run, ENV, 0, final_eval_episodes=0) == "finished"
+
+
+@pytest.mark.parametrize("entry, message", [
+    ({"rounds": 1}, "dagger rounds start from a clone"),  # no demonstrations
+    ({"rounds": -1}, "dagger.rounds must be an int in [0, 100], got -1"),
+    ({"rounds": 1, "every": 2}, "dagger has unknown keys ['every']"),
+])
+def test_a_bad_dagger_entry_is_refused(entry, message, tmp_path, capsys):
+    conf = _write_yaml(tmp_path / "sac.yml", _tiny_hyperparams("sac", dagger=entry))
+    with pytest.raises(SystemExit) as exc:
+        train_from_argv(_args("sac", tmp_path, conf, 0))
+    assert exc.value.code == 2 and message in capsys.readouterr().err
+    assert not list(tmp_path.glob("sac/*"))  # refused before a run folder is made
+
+
 def test_yaml_names_the_features_extractor(tmp_path, capsys):
     from agents.features import JengaFeatures
 

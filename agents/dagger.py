@@ -1,0 +1,122 @@
+"""DAgger rounds after behaviour cloning: the clone builds, the expert labels what it saw, the clone learns again.
+
+A training run whose YAML has a ``dagger:`` entry (:class:`DaggerSettings`) clones its demonstrations as
+before, then, for each round: the current policy acts in ``episodes`` episodes (whole 54-block builds by
+default) while the scripted expert labels every state it visits (:func:`agents.recording.record_demos` with a
+learner, Ross et al. 2011); those episodes join the pool, and the actor is cloned again on the whole pool for
+``epochs`` epochs, from its current weights. The learner's environment steps count as the run's online steps,
+so the periodic evaluation's curve reads "clone at 0, after round r at its steps".
+
+Each round's dataset and the learner that made it are kept in the run folder, ``dagger/round_<r>/`` and
+``dagger/learner_<r>.zip``, and ``dagger/progress.yml`` lists the rounds done: a resumed run reuses them and
+goes on with the next round.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from agents.runs import save_model, write_yaml
+
+__all__ = ["DaggerSettings", "DAGGER_FOLDER", "rounds_done", "dagger_round"]
+
+DAGGER_FOLDER = "dagger"
+_PROGRESS = "progress.yml"
+# Reset seeds of DAgger episodes: away from the evaluations' (0..., 10 000 + ...) and the shipped recordings'.
+_SEED_PER_TRAINING_SEED = 10_000
+_SEED_PER_ROUND = 1_000
+
+
+@dataclass(frozen=True)
+class DaggerSettings:
+    """The YAML's ``dagger: {rounds, episodes, env_kwargs, epochs, seed}``.
+
+    :param rounds: DAgger rounds after the first clone (0: none)
+    :param episodes: episodes the policy acts in per round
+    :param env_kwargs: their environment arguments over the training's (default whole builds: 54 blocks from
+        layer 0, nothing held at the start)
+    :param epochs: cloning epochs on the pooled data after each round
+    :param seed: reset seed of round 0's first episode for training seed 0; training seed ``s``, round ``r``,
+        episode ``i`` uses ``seed + 10 000 s + 1 000 r + i``
+    """
+
+    rounds: int = 0
+    episodes: int = 10
+    env_kwargs: dict = field(default_factory=lambda: {"blocks_per_episode": 54, "start_layers": 0,
+                                                      "start_held": 0.0})
+    epochs: int = 10
+    seed: int = 300_000
+
+    def __post_init__(self) -> None:
+        for name, low, high in (("rounds", 0, 100), ("episodes", 1, 10_000), ("epochs", 1, 1_000),
+                                ("seed", 0, 2**31 - 1)):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
+                raise ValueError(f"dagger.{name} must be an int in [{low}, {high}], got {value!r}")
+        if not isinstance(self.env_kwargs, dict):
+            raise ValueError(f"dagger.env_kwargs must be a mapping, got {self.env_kwargs!r}")
+
+    @classmethod
+    def from_yaml(cls, entry: dict | None) -> DaggerSettings:
+        """From the YAML's ``dagger:`` entry (absent: no rounds)."""
+        entry = dict(entry or {})
+        valid = ("rounds", "episodes", "env_kwargs", "epochs", "seed")
+        unknown = set(entry) - set(valid)
+        if unknown:
+            raise ValueError(f"dagger has unknown keys {sorted(unknown)}; valid: {', '.join(valid)}")
+        return cls(**entry)
+
+    def first_seed(self, training_seed: int, round_index: int) -> int:
+        """Reset seed of the first episode of round ``round_index`` of training seed ``training_seed``."""
+        return self.seed + _SEED_PER_TRAINING_SEED * training_seed + _SEED_PER_ROUND * round_index
+
+
+def rounds_done(run: Path) -> list[dict[str, Any]]:
+    """The rounds a run has finished, as ``dagger/progress.yml`` lists them (none: ``[]``)."""
+    import yaml
+
+    path = Path(run) / DAGGER_FOLDER / _PROGRESS
+    return list(yaml.safe_load(path.read_text()).get("rounds", [])) if path.exists() else []
+
+
+def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, run: Path, env_kwargs: dict,
+                 training_seed: int, ray_address: str | None = None, progress: bool = True) -> dict[str, Any]:
+    """One round: ``model`` acts, the expert labels, ``pool`` (Minari episodes) grows by the round's episodes, and
+    the actor is cloned on the pool. The model's ``num_timesteps`` grows by the learner's steps.
+
+    :param pool: the episodes cloned so far (demonstrations and earlier rounds); extended in place
+    :param run: the run folder (the round's files go to ``run/dagger/``)
+    :param env_kwargs: the training's environment arguments (the round's ``env_kwargs`` go over them)
+    :return: the round's record, also appended to ``dagger/progress.yml``
+    """
+    from agents.cloning import clone_actions, demo_labels  # torch
+    from agents.dataset import load_demos, to_transitions
+    from agents.recording import record_demos
+
+    folder = Path(run) / DAGGER_FOLDER
+    folder.mkdir(parents=True, exist_ok=True)
+    start = time.perf_counter()
+    learner = folder / f"learner_{round_index}.zip"
+    save_model(model, learner, with_buffer=False)
+    dataset = folder / f"round_{round_index}"
+    recording = record_demos(settings.episodes, {**env_kwargs, **settings.env_kwargs},
+                             seed=settings.first_seed(training_seed, round_index), only_success=False,
+                             path_or_id=dataset, progress=progress, learner=str(learner), ray_address=ray_address,
+                             overwrite=True)
+    pool.extend(load_demos(str(dataset)))
+    data = to_transitions(pool)
+    losses = clone_actions(model, data["observation"], demo_labels(data), epochs=settings.epochs,
+                           seed=training_seed + 1 + round_index)
+    model.num_timesteps += recording.transitions
+    record = {"round": round_index, "episodes": recording.episodes, "learner_steps": recording.transitions,
+              "learner_success": round(recording.success_rate, 4), "pool_transitions": int(len(data["action"])),
+              "loss": [round(losses[0], 5), round(losses[-1], 5)], "num_timesteps": int(model.num_timesteps),
+              "wall_seconds": round(time.perf_counter() - start, 1)}
+    write_yaml(folder / _PROGRESS, {"rounds": [*rounds_done(run), record]}, sort_keys=False)
+    print(f"[dagger] round {round_index}: the policy completed {recording.successes}/{recording.attempts} episodes "
+          f"({recording.transitions} steps, labelled by the expert); cloned on {len(data['action'])} transitions "
+          f"for {settings.epochs} epochs (loss {losses[0]:.4f} -> {losses[-1]:.4f})", flush=True)
+    return record
