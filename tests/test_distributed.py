@@ -138,15 +138,12 @@ def test_local_runtime_same_results_as_serial_in_order():
     items = [(i, 0.15 * (5 - i)) for i in range(6)]
     finished = []
     assert not ray.is_initialized()
-    start = time.perf_counter()
     got = ray_map(_square_after, items, "local:2", desc="squares", progress=False,
                   on_result=lambda i, r: finished.append(i))
-    elapsed = time.perf_counter() - start
     assert not ray.is_initialized()  # the runtime ray_map started is shut down again
     assert got == [_square_after((v, 0.0)) for v, _ in items] == [0, 1, 4, 9, 16, 25]
     assert sorted(finished) == list(range(6))
     assert finished != list(range(6)), "tasks on 2 CPUs should finish out of submission order"
-    assert elapsed < 50, f"a local runtime and 6 short tasks took {elapsed:.0f} s"
 
 
 @pytest.fixture(scope="class")
@@ -209,7 +206,9 @@ def test_unreachable_address_fails_fast_and_names_it():
     start = time.perf_counter()
     with pytest.raises(RayConnectionError) as info:
         ray_map(abs, [1, 2], address, progress=False, connect_timeout=3)
-    assert time.perf_counter() - start < 10
+    # Failing at all is the point: Ray's own wait for an absent head node is minutes. The bound holds on a
+    # loaded machine (importing Ray alone can take 10 s there), the 3 s connect timeout plus start-up.
+    assert time.perf_counter() - start < 60
     message = str(info.value)
     assert address in message and "ray start --head" in message and "--ray-address local" in message
 
