@@ -530,13 +530,14 @@ def _evaluations(folder: Path) -> tuple[np.ndarray, np.ndarray] | None:
     return np.asarray(steps, dtype=int), np.asarray(successes, dtype=float).reshape(len(steps), -1).mean(axis=1)
 
 
-def _last_towers(folder: Path) -> dict[str, Any] | None:
-    """The whole builds of the last periodic evaluation that had them (``chain_eval``), or None."""
+def _towers(folder: Path, which: int) -> dict[str, Any] | None:
+    """The whole builds of the ``which``-th periodic evaluation that had them (``chain_eval``; -1: the last, 0: the
+    first, the clone's in a run that starts from one), or None."""
     steps, successes = read_evaluations(folder, "tower")
     if not steps:
         return None
-    builds, blocks = successes[-1], read_block_outcomes(folder, "tower")[-1]
-    return {"timesteps": int(steps[-1]), "builds": len(builds), "complete": int(sum(builds)),
+    builds, blocks = successes[which], read_block_outcomes(folder, "tower")[which]
+    return {"timesteps": int(steps[which]), "builds": len(builds), "complete": int(sum(builds)),
             "success": float(np.mean(builds)), "block_rate": float(np.mean(blocks))}
 
 
@@ -560,7 +561,8 @@ def collect_runs(log_folder: str | Path) -> list[dict[str, Any]]:
             "seed": config.get("seed"), "run": str(folder.relative_to(root)), "steps": _steps_done(folder),
             "target_steps": config.get("n_timesteps"), "closing": _closing(folder),
             "last_eval": None if curve is None else {"timesteps": int(curve[0][-1]), "success": float(curve[1][-1])},
-            "last_towers": _last_towers(folder),
+            "first_towers": _towers(folder, 0),
+            "last_towers": _towers(folder, -1),
             "wall_seconds": sweep_wall if sweep_wall is not None else session_wall,
             "wall_source": "sweep sessions" if sweep_wall is not None else
             ("last session (timing.yml)" if session_wall is not None else None),
@@ -572,6 +574,7 @@ def collect_runs(log_folder: str | Path) -> list[dict[str, Any]]:
 _METRICS = (("closing_block_success", "closing comparison, per-block success"),
             ("closing_tower_success", "closing comparison, whole tower"),
             ("last_eval_success", "last periodic evaluation"),
+            ("first_tower_success", "first periodic evaluation (the run's start, e.g. its clone), whole tower"),
             ("last_tower_success", "last periodic evaluation, whole tower"),
             ("last_tower_blocks", "last periodic evaluation, blocks placed in whole builds"))
 
@@ -586,6 +589,8 @@ def _metric_values(runs: list[dict]) -> dict[str, list[float]]:
             values["closing_tower_success"].append(float(closing["tower_success"]))
         if r["last_eval"]:
             values["last_eval_success"].append(r["last_eval"]["success"])
+        if r["first_towers"] and r["first_towers"]["timesteps"] != r["last_towers"]["timesteps"]:
+            values["first_tower_success"].append(r["first_towers"]["success"])  # only where the run went on
         if r["last_towers"]:
             values["last_tower_success"].append(r["last_towers"]["success"])
             values["last_tower_blocks"].append(r["last_towers"]["block_rate"])
@@ -645,10 +650,19 @@ def _with_ci(value: float | None, ci: Sequence[float] | None) -> str:
     return _pct(value) if not ci else f"{value:.1%} [{ci[0]:.1%}, {ci[1]:.1%}]"
 
 
+def _builds(towers: dict | None, suffix: str = "") -> str:
+    """An evaluation's whole builds: complete/N with a Wilson CI, and the share of blocks placed."""
+    if not towers:
+        return "-"
+    ci = wilson_interval(towers["complete"], towers["builds"])
+    return (f"{towers['complete']}/{towers['builds']} complete {_with_ci(towers['success'], ci)}, "
+            f"{towers['block_rate']:.1%} of blocks" + suffix.format(**towers))
+
+
 def _markdown(groups: dict[str, list[dict]], aggregates: dict, reps: int) -> str:
     lines = ["# Sweep summary", "", "## Per seed", "",
              "| algo | seed | run | steps | closing per-block success [95% CI] | whole tower | last periodic eval | "
-             "its whole builds | wall time |", "|---|---|---|---|---|---|---|---|---|"]
+             "its whole builds | first eval's whole builds | wall time |", "|---|---|---|---|---|---|---|---|---|---|"]
     for label, members in groups.items():
         for r in members:
             c = r["closing"] or {}
@@ -656,14 +670,11 @@ def _markdown(groups: dict[str, list[dict]], aggregates: dict, reps: int) -> str
                 f"{_with_ci(c.get('tower_success'), c.get('tower_success_ci95'))} of {c['tower_episodes']}"
             closing = "-" if not c else f"{_with_ci(c['block_success'], c['block_success_ci95'])} of {c['episodes']}"
             last = "-" if not r["last_eval"] else f"{r['last_eval']['success']:.1%} at {r['last_eval']['timesteps']}"
-            t = r["last_towers"]
-            towers = "-" if not t else (f"{t['complete']}/{t['builds']} complete "
-                                        f"{_with_ci(t['success'], wilson_interval(t['complete'], t['builds']))}, "
-                                        f"{t['block_rate']:.1%} of blocks")
+            towers, first = _builds(r["last_towers"]), _builds(r["first_towers"], " at {timesteps}")
             wall = "-" if r["wall_seconds"] is None else f"{float(r['wall_seconds']) / 60:.1f} min"
             steps = f"{r['steps']}/{r['target_steps']}"
             lines.append(f"| {label} | {r['seed']} | `{r['run']}` | {steps} | {closing} | {tower} | {last} | {towers} "
-                         f"| {wall} |")
+                         f"| {first} | {wall} |")
     lines += ["", f"## Across seeds (95% stratified-bootstrap CIs, rliable, {reps} resamples)", "",
               "| algo | score | seeds | IQM [95% CI] | mean [95% CI] |", "|---|---|---|---|---|"]
     for label, agg in aggregates.items():
@@ -682,14 +693,14 @@ def _markdown(groups: dict[str, list[dict]], aggregates: dict, reps: int) -> str
 
 
 _FIGURE_SCORES = {"closing_block_success": "single block\n(closing)", "last_eval_success": "single block\n(last eval)",
-                  "last_tower_success": "whole tower\n(last eval)"}
+                  "first_tower_success": "whole tower\n(first eval)", "last_tower_success": "whole tower\n(last eval)"}
 
 
 def _figure_scores(scores: dict[str, list[float]]) -> list[str]:
     """The scores a group shows per seed: its single-block success (the closing comparison's, else the last
     periodic evaluation's) and, where it built towers in its periodic evaluation, the whole tower's."""
     keys = ["closing_block_success" if scores["closing_block_success"] else "last_eval_success"]
-    return keys + (["last_tower_success"] if scores["last_tower_success"] else [])
+    return keys + [key for key in ("first_tower_success", "last_tower_success") if scores[key]]
 
 
 def _figure(groups: dict[str, list[dict]], aggregates: dict, bands: dict, envs: list[str]):

@@ -429,7 +429,7 @@ def test_summary_across_seeds(tmp_path):
         _write_run(tmp_path, "sac", seed, [0, 500, 1000], [0.0, 0.5, value], value, wall=60.0 * (seed + 1),
                    tower=value / 2)
     _write_run(tmp_path, "td3", 0, [0, 500, 1000], [0.0, 0.25, 0.5], None, wall=None)
-    # Whole builds in the periodic evaluation (chain_eval) of two SAC seeds: only the last counts.
+    # Whole builds in the periodic evaluation (chain_eval) of two SAC seeds: the last, and the first beside it.
     for seed, complete in ((0, 1), (1, 3)):
         builds = [1.0] * complete + [0.0] * (4 - complete)
         blocks = [1.0] * (54 * complete + 50) + [0.0] * (54 * (4 - complete) - 50)
@@ -451,6 +451,7 @@ def test_summary_across_seeds(tmp_path):
     assert sac["wall_seconds"] == {"n": 4, "mean": 150.0, "min": 60.0, "max": 240.0}
     assert sac["last_tower_success"]["n"] == 2 and sac["last_tower_success"]["mean"] == pytest.approx(0.5)
     assert sac["last_tower_blocks"]["mean"] == pytest.approx((104 + 212) / 2 / 216)
+    assert sac["first_tower_success"]["n"] == 2 and sac["first_tower_success"]["mean"] == 0.0  # the start's builds
     td3 = summary["aggregates"]["TD3"]
     assert "closing_block_success" not in td3 and td3["last_eval_success"]["mean"] == pytest.approx(0.5)
     band = summary["curves"]["SAC"]
@@ -464,7 +465,8 @@ def test_summary_across_seeds(tmp_path):
     assert "| SAC | 0 | `sac/JengaTower-v0_1` | 1000/1000 | 20.0% [15.0%, 22.0%] of 100 | 10.0%" in markdown
     assert f"| SAC | closing comparison, per-block success | 4 | {block['iqm']:.1%} [" in markdown
     assert "| TD3 | 0 |" in markdown and "| - | 50.0% at 1000 | - | - |" in markdown
-    assert "| 3/4 complete 75.0% [" in markdown and "98.1% of blocks |" in markdown
+    assert "| 3/4 complete 75.0% [" in markdown and "98.1% of blocks | 0/4 complete 0.0% [" in markdown
+    assert "0.0% of blocks at 0 |" in markdown  # the first evaluation's builds, at step 0
     png = (tmp_path / "sweep_summary.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000
     # The bootstrap is seeded: the same call gives the same intervals.
