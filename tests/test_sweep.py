@@ -76,7 +76,7 @@ if seed in behaviour.get("wait_for_sigterm", []):  # a long run: stops (and "sav
 
     signal.signal(signal.SIGTERM, stop)
     (run / "running").write_text("")
-    time.sleep(300)
+    time.sleep(900)
     sys.exit(4)
 progress = run / "progress.yml"
 done = yaml.safe_load(progress.read_text())["num_timesteps"] if progress.exists() else 0
@@ -257,7 +257,10 @@ def test_sweep_over_a_local_ray_runtime(tmp_path, fake_train, capsys, monkeypatc
     assert [int(ep.infos["start_layers"][0]) for ep in load_demos(str(tmp_path / "demos" / "top"))] == [17, 17]
 
 
-_GRACE = 120  # s: the longest a cancelled run may take to stop; the stand-in's long run sleeps 300 s
+# s: the longest a cancelled run may take to stop. Long, so that a loaded machine passes too: Ray delivers a
+# cancellation in seconds on a quiet machine (this test takes ~17 s there) but took 121 s with the workers
+# starved of CPU. The stand-in's long run sleeps longer still, so only the SIGTERM can have stopped it.
+_GRACE = 600
 
 
 def test_ctrl_c_stops_running_runs_cleanly(tiny_conf, tmp_path, fake_train):
@@ -280,8 +283,8 @@ def test_ctrl_c_stops_running_runs_cleanly(tiny_conf, tmp_path, fake_train):
 
     with pytest.raises(KeyboardInterrupt):
         ray_map(train_one, runs, "local:2", on_result=interrupt, progress=False, cancel_grace=_GRACE)
-    # Stopped by the SIGTERM, not by the end of the grace: the stand-in would otherwise sleep on past it. The
-    # bound is the grace itself, which holds on a loaded machine (a 20 s bound failed at 31.5 s under training).
+    # Stopped by the SIGTERM, not by the end of the grace (the stand-in sleeps past it): no wall-time bound, which a
+    # loaded machine misses (a 20 s one failed at 31.5 s beside training).
     assert time.monotonic() - raised_at[0] < _GRACE
     assert (long_run / "stopped_by_sigterm").read_text() == "saved"
     session = yaml.safe_load((long_run / "sweep_timing.yml").read_text())["sessions"][-1]
