@@ -12,6 +12,7 @@ import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
 import jenga_gym  # noqa: F401  (registers the environment)
+from agents.cli import check_int_setting, settings_from_yaml
 from agents.rollout import episode_options, run_episode
 from agents.runs import (
     model_file,
@@ -48,12 +49,9 @@ class ChainEval:
     towers: int = 1
 
     def __post_init__(self) -> None:
-        if isinstance(self.towers, bool) or not isinstance(self.towers, int) or not 1 <= self.towers <= 1_000:
-            raise ValueError(f"chain_eval.towers must be an int in [1, 1000], got {self.towers!r}")
+        check_int_setting("chain_eval", "towers", self.towers, 1, 1_000)
         for name in ("episodes", "tower_every"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= 10_000:
-                raise ValueError(f"chain_eval.{name} must be an int in [0, 10000], got {value!r}")
+            check_int_setting("chain_eval", name, getattr(self, name), 0, 10_000)
         if not isinstance(self.env_kwargs, dict):
             raise ValueError(f"chain_eval.env_kwargs must be a mapping, got {self.env_kwargs!r}")
 
@@ -61,12 +59,7 @@ class ChainEval:
     def from_yaml(cls, entry: dict | None) -> ChainEval:
         """From the YAML's ``chain_eval: {episodes, env_kwargs, tower_every, towers}`` (absent: no chained
         evaluation)."""
-        entry = dict(entry or {})
-        valid = ("episodes", "env_kwargs", "tower_every", "towers")
-        unknown = set(entry) - set(valid)
-        if unknown:
-            raise ValueError(f"chain_eval has unknown keys {sorted(unknown)}; valid: {', '.join(valid)}")
-        return cls(**entry)
+        return settings_from_yaml(cls, entry, "chain_eval")
 
 
 # The tracks of the periodic evaluation: single blocks as trained, chained episodes, whole builds.

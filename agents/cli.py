@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import signal
 from collections.abc import Callable, Iterator
@@ -11,7 +12,8 @@ from pathlib import Path
 
 import yaml
 
-__all__ = ["parse_env_kwargs", "EnvKwargsAction", "atomic_write", "signals_interrupt"]
+__all__ = ["parse_env_kwargs", "EnvKwargsAction", "atomic_write", "signals_interrupt", "check_int_setting",
+           "settings_from_yaml"]
 
 
 def atomic_write(path: Path, write: Callable[[Path], object]) -> None:
@@ -20,6 +22,24 @@ def atomic_write(path: Path, write: Callable[[Path], object]) -> None:
     tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp{path.suffix}")
     write(tmp)
     os.replace(tmp, path)
+
+
+def check_int_setting(entry: str, name: str, value, low: int, high: int) -> None:
+    """Raise ``ValueError`` unless ``value`` of the YAML setting ``entry.name`` is an int (not a bool) in
+    [``low``, ``high``], naming it and the range."""
+    if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
+        raise ValueError(f"{entry}.{name} must be an int in [{low}, {high}], got {value!r}")
+
+
+def settings_from_yaml(cls: type, entry: dict | None, name: str):
+    """The frozen dataclass ``cls`` of a YAML entry ``name`` (absent: its defaults); a key that is not one of its
+    fields is refused, naming the valid ones."""
+    entry = dict(entry or {})
+    valid = [f.name for f in dataclasses.fields(cls)]
+    unknown = set(entry) - set(valid)
+    if unknown:
+        raise ValueError(f"{name} has unknown keys {sorted(unknown)}; valid: {', '.join(valid)}")
+    return cls(**entry)
 
 
 @contextmanager

@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from agents.cli import check_int_setting, settings_from_yaml
 from agents.runs import save_model, write_yaml
 
 __all__ = ["DaggerSettings", "DAGGER_FOLDER", "rounds_done", "dagger_round"]
@@ -53,21 +54,14 @@ class DaggerSettings:
     def __post_init__(self) -> None:
         for name, low, high in (("rounds", 0, 100), ("episodes", 1, 10_000), ("epochs", 1, 1_000),
                                 ("seed", 0, 2**31 - 1)):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
-                raise ValueError(f"dagger.{name} must be an int in [{low}, {high}], got {value!r}")
+            check_int_setting("dagger", name, getattr(self, name), low, high)
         if not isinstance(self.env_kwargs, dict):
             raise ValueError(f"dagger.env_kwargs must be a mapping, got {self.env_kwargs!r}")
 
     @classmethod
     def from_yaml(cls, entry: dict | None) -> DaggerSettings:
         """From the YAML's ``dagger:`` entry (absent: no rounds)."""
-        entry = dict(entry or {})
-        valid = ("rounds", "episodes", "env_kwargs", "epochs", "seed")
-        unknown = set(entry) - set(valid)
-        if unknown:
-            raise ValueError(f"dagger has unknown keys {sorted(unknown)}; valid: {', '.join(valid)}")
-        return cls(**entry)
+        return settings_from_yaml(cls, entry, "dagger")
 
     def first_seed(self, training_seed: int, round_index: int) -> int:
         """Reset seed of the first episode of round ``round_index`` of training seed ``training_seed``."""
