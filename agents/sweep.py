@@ -58,7 +58,7 @@ import numpy as np
 import yaml
 
 from agents.cli import atomic_write, signals_interrupt
-from agents.dagger import rounds_done
+from agents.dagger import DaggerSettings, rounds_done
 from agents.distributed import RayConnectionError, TaskError, add_ray_argument, ray_map, ray_runtime
 from agents.policies import ALGOS
 from agents.recording import demo_settings
@@ -138,7 +138,7 @@ def run_state(folder: Path, env_id: str, target_steps: int | None = None, final_
     target = int(target_steps if target_steps is not None else config.get("n_timesteps", 0))
     if _steps_done(folder) < target:
         return "partial"
-    if len(rounds_done(folder)) < int(((config.get("hyperparams") or {}).get("dagger") or {}).get("rounds", 0)):
+    if len(rounds_done(folder)) < DaggerSettings.from_yaml((config.get("hyperparams") or {}).get("dagger")).rounds:
         return "partial"  # its DAgger rounds are not all done
     if final_eval_episodes > 0 and not (folder / "comparison" / "results.json").is_file():
         return "partial"
