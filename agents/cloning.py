@@ -29,7 +29,8 @@ from stable_baselines3.her.her_replay_buffer import HerReplayBuffer
 
 from agents.dataset import as_episodes, to_transitions
 
-__all__ = ["fill_replay_buffer", "demo_labels", "pretrain_policy", "BehaviourCloning", "clone_actions"]
+__all__ = ["fill_replay_buffer", "demo_labels", "pretrain_policy", "BehaviourCloning", "clone_actions",
+           "reinitialise_actor"]
 
 
 # -- replay buffer -------------------------------------------------------------------------------
@@ -173,6 +174,21 @@ class BehaviourCloning:
         loss.backward()
         optimizer.step()
         return float(action_loss.item())
+
+
+def reinitialise_actor(model, seed: int) -> None:
+    """Give an off-policy SB3 model's actor (and its target, TD3's and DDPG's) new initial weights, drawn from
+    ``seed`` by each layer's own initialiser, as a newly made model's; the global torch RNG is left as it was."""
+    actor = getattr(model.policy, "actor", None)
+    if actor is None:
+        raise TypeError(f"reinitialising needs an off-policy actor (SAC, TD3, DDPG, TQC), not {type(model).__name__}")
+    with th.random.fork_rng(devices=[]):
+        th.manual_seed(seed)
+        for module in actor.modules():
+            if module is not actor and hasattr(module, "reset_parameters"):
+                module.reset_parameters()
+    if getattr(model, "actor_target", None) is not None:
+        model.actor_target.load_state_dict(actor.state_dict())
 
 
 def clone_actions(model, observations: dict[str, np.ndarray], actions: np.ndarray, epochs: int = 10,

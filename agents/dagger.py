@@ -4,8 +4,12 @@ A training run whose YAML has a ``dagger:`` entry (:class:`DaggerSettings`) clon
 before, then, for each round: the current policy acts in ``episodes`` episodes (whole 54-block builds by
 default) while the scripted expert labels every state it visits (:func:`agents.recording.record_demos` with a
 learner, Ross et al. 2011); those episodes join the pool, and the actor is cloned again on the whole pool for
-``epochs`` epochs, from its current weights. The learner's environment steps count as the run's online steps,
-so the periodic evaluation's curve reads "clone at 0, after round r at its steps".
+``epochs`` epochs: from fresh initial weights (``refit: fresh``, the default, as DAgger trains each round's
+policy on the aggregate), or from its current ones (``continue``). With ``takeover_after`` N the expert acts
+whenever the policy has placed nothing for N steps, until the next placement
+(:class:`agents.recording.LearnerActs`): a stalled build then adds N steps of its stall to the pool and goes
+on, instead of repeating one state until its time runs out. The learner's environment steps count as the
+run's online steps, so the periodic evaluation's curve reads "clone at 0, after round r at its steps".
 
 Each round's dataset and the learner that made it are kept in the run folder, ``dagger/round_<r>/`` and
 ``dagger/learner_<r>.zip``, and ``dagger/progress.yml`` lists the rounds done: a resumed run reuses them and
@@ -22,24 +26,29 @@ from typing import Any
 from agents.cli import check_int_setting, settings_from_yaml
 from agents.runs import save_model, write_yaml
 
-__all__ = ["DaggerSettings", "DAGGER_FOLDER", "rounds_done", "dagger_round"]
+__all__ = ["DaggerSettings", "DAGGER_FOLDER", "REFITS", "rounds_done", "dagger_round"]
 
 DAGGER_FOLDER = "dagger"
 _PROGRESS = "progress.yml"
 # Reset seeds of DAgger episodes: away from the evaluations' (0..., 10 000 + ...) and the shipped recordings'.
 _SEED_PER_TRAINING_SEED = 10_000
 _SEED_PER_ROUND = 1_000
+REFITS = ("fresh", "continue")
 
 
 @dataclass(frozen=True)
 class DaggerSettings:
-    """The YAML's ``dagger: {rounds, episodes, env_kwargs, epochs, seed}``.
+    """The YAML's ``dagger: {rounds, episodes, env_kwargs, epochs, refit, takeover_after, seed}``.
 
     :param rounds: DAgger rounds after the first clone (0: none)
     :param episodes: episodes the policy acts in per round
     :param env_kwargs: their environment arguments over the training's (default whole builds: 54 blocks from
         layer 0, nothing held at the start)
     :param epochs: cloning epochs on the pooled data after each round
+    :param refit: ``"fresh"``: each round clones from newly initialised actor weights; ``"continue"``: from
+        the current ones
+    :param takeover_after: steps without a placement after which the expert acts until the next placement
+        (0: never)
     :param seed: reset seed of round 0's first episode for training seed 0; training seed ``s``, round ``r``,
         episode ``i`` uses ``seed + 10 000 s + 1 000 r + i``
     """
@@ -49,12 +58,16 @@ class DaggerSettings:
     env_kwargs: dict = field(default_factory=lambda: {"blocks_per_episode": 54, "start_layers": 0,
                                                       "start_held": 0.0})
     epochs: int = 10
+    refit: str = "fresh"
+    takeover_after: int = 0
     seed: int = 300_000
 
     def __post_init__(self) -> None:
         for name, low, high in (("rounds", 0, 100), ("episodes", 1, 10_000), ("epochs", 1, 1_000),
-                                ("seed", 0, 2**31 - 1)):
+                                ("takeover_after", 0, 100_000), ("seed", 0, 2**31 - 1)):
             check_int_setting("dagger", name, getattr(self, name), low, high)
+        if self.refit not in REFITS:
+            raise ValueError(f"dagger.refit must be one of {', '.join(REFITS)}, got {self.refit!r}")
         if not isinstance(self.env_kwargs, dict):
             raise ValueError(f"dagger.env_kwargs must be a mapping, got {self.env_kwargs!r}")
 
@@ -76,6 +89,13 @@ def rounds_done(run: Path) -> list[dict[str, Any]]:
     return list(yaml.safe_load(path.read_text()).get("rounds", [])) if path.exists() else []
 
 
+def _expert_steps(episodes: list) -> int:
+    """Steps where the expert acted (``takeover_after``): those whose executed action is its own label."""
+    import numpy as np
+
+    return int(sum(np.all(ep.actions == ep.infos["expert_action"][1:], axis=-1).sum() for ep in episodes))
+
+
 def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, run: Path, env_kwargs: dict,
                  training_seed: int, ray_address: str | None = None, progress: bool = True) -> dict[str, Any]:
     """One round: ``model`` acts, the expert labels, ``pool`` (Minari episodes) grows by the round's episodes, and
@@ -86,7 +106,7 @@ def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, 
     :param env_kwargs: the training's environment arguments (the round's ``env_kwargs`` go over them)
     :return: the round's record, also appended to ``dagger/progress.yml``
     """
-    from agents.cloning import clone_actions, demo_labels  # torch
+    from agents.cloning import clone_actions, demo_labels, reinitialise_actor  # torch
     from agents.dataset import load_demos, to_transitions
     from agents.recording import record_demos
 
@@ -99,18 +119,24 @@ def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, 
     recording = record_demos(settings.episodes, {**env_kwargs, **settings.env_kwargs},
                              seed=settings.first_seed(training_seed, round_index), only_success=False,
                              path_or_id=dataset, progress=progress, learner=str(learner), ray_address=ray_address,
-                             overwrite=True)
-    pool.extend(load_demos(str(dataset)))
+                             overwrite=True, takeover_after=settings.takeover_after)
+    episodes = load_demos(str(dataset))
+    pool.extend(episodes)
     data = to_transitions(pool)
-    losses = clone_actions(model, data["observation"], demo_labels(data), epochs=settings.epochs,
-                           seed=training_seed + 1 + round_index)
+    seed = training_seed + 1 + round_index
+    if settings.refit == "fresh":
+        reinitialise_actor(model, seed)
+    losses = clone_actions(model, data["observation"], demo_labels(data), epochs=settings.epochs, seed=seed)
     model.num_timesteps += recording.transitions
     record = {"round": round_index, "episodes": recording.episodes, "learner_steps": recording.transitions,
-              "learner_success": round(recording.success_rate, 4), "pool_transitions": int(len(data["action"])),
+              "learner_success": round(recording.success_rate, 4),
+              "expert_steps": _expert_steps(episodes), "pool_transitions": int(len(data["action"])),
               "loss": [round(losses[0], 5), round(losses[-1], 5)], "num_timesteps": int(model.num_timesteps),
               "wall_seconds": round(time.perf_counter() - start, 1)}
     write_yaml(folder / _PROGRESS, {"rounds": [*rounds_done(run), record]}, sort_keys=False)
-    print(f"[dagger] round {round_index}: the policy completed {recording.successes}/{recording.attempts} episodes "
-          f"({recording.transitions} steps, labelled by the expert); cloned on {len(data['action'])} transitions "
-          f"for {settings.epochs} epochs (loss {losses[0]:.4f} -> {losses[-1]:.4f})", flush=True)
+    helped = f", {record['expert_steps']} of them the expert's" if settings.takeover_after else ""
+    print(f"[dagger] round {round_index}: {recording.successes}/{recording.attempts} episodes completed "
+          f"({recording.transitions} steps{helped}; the expert labelled every state); cloned "
+          f"{'afresh' if settings.refit == 'fresh' else 'on'} on {len(data['action'])} transitions for "
+          f"{settings.epochs} epochs (loss {losses[0]:.4f} -> {losses[-1]:.4f})", flush=True)
     return record

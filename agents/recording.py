@@ -64,14 +64,15 @@ __all__ = ["DEFAULT_OUTPUT", "DEMO_SETTINGS", "LearnerActs", "NoisyPolicy", "Rec
 DEFAULT_OUTPUT = "out/demos"
 # The recording settings a YAML demos entry may give: record_demos' keyword arguments, and (dashed) the flags
 # of python -m agents.demos. demo_settings turns either into record_demos' keyword arguments.
-DEMO_SETTINGS = ("noise", "suction_flip", "seed", "learner")
+DEMO_SETTINGS = ("noise", "suction_flip", "seed", "learner", "takeover_after")
 
 
 def demo_settings(source: Mapping[str, Any] | argparse.Namespace) -> dict[str, Any]:
     """The :data:`DEMO_SETTINGS` that ``source`` gives, as :func:`record_demos` keyword arguments.
 
     :param source: a YAML ``demos:`` entry (a mapping: the keys it has), or the parsed flags of
-        ``python -m agents.demos`` (``--noise``, ``--suction-flip``, ``--seed``, ``--learner``: those not None)
+        ``python -m agents.demos`` (``--noise``, ``--suction-flip``, ``--seed``, ``--learner``,
+        ``--takeover-after``: those not None)
     :return: ``{setting: value}``, in :data:`DEMO_SETTINGS` order; a setting not given is left out, so it
         takes :func:`record_demos`' default
     """
@@ -138,31 +139,51 @@ class NoisyPolicy:
 class LearnerActs:
     """DAgger: the learner's action is executed, the expert's is kept as the label.
 
+    With ``takeover_after`` N, a learner that has not placed a block for N steps hands over to the expert
+    until the next placement (the goal, ``desired_goal``, moves on): a stall then costs N steps of data, not
+    the rest of the episode, and the build goes on to the states of its later layers. The labels are the
+    expert's throughout.
+
     :param learner: the acting policy (SB3's ``predict``), e.g. a cloned model
     :param expert: the labelling policy, normally the scripted expert
+    :param takeover_after: steps without a placement before the expert acts (0: never)
     """
 
-    def __init__(self, learner, expert):
-        self.learner, self.expert = learner, expert
+    def __init__(self, learner, expert, takeover_after: int = 0):
+        if isinstance(takeover_after, bool) or not isinstance(takeover_after, (int, np.integer)) \
+                or takeover_after < 0:
+            raise ValueError(f"takeover_after must be an int >= 0 (0: never), got {takeover_after!r}")
+        self.learner, self.expert, self.takeover_after = learner, expert, int(takeover_after)
         self.label: np.ndarray | None = None
+        self.seed(0)
 
     def seed(self, seed: int) -> None:
         """Start an episode (both policies act deterministically: nothing to draw)."""
+        self._goal, self._since_placed = None, 0
 
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
         label, _ = self.expert.predict(observation, None, episode_start, True)
         self.label = np.asarray(label, dtype=np.float32)
+        goal = np.asarray(observation["desired_goal"])
+        if self._goal is None or not np.array_equal(goal, self._goal):  # a new block's slot: placed
+            self._goal, self._since_placed = goal.copy(), 0
+        self._since_placed += 1
+        if self.takeover_after and self._since_placed > self.takeover_after:
+            return self.label.copy(), state
         return self.learner.predict(observation, state, episode_start, True)
 
 
-def _labeller(policy, noise: float, suction_flip: float, learner) -> NoisyPolicy | LearnerActs | None:
+def _labeller(policy, noise: float, suction_flip: float, learner,
+              takeover_after: int = 0) -> NoisyPolicy | LearnerActs | None:
     """What acts and keeps ``policy``'s labels: the ``learner`` (DAgger), DART noise, or None (``policy``
     acts unlabelled)."""
     if learner is not None:
         if noise or suction_flip:
             raise ValueError(f"a learner (DAgger) acts as it is: give no noise ({noise}) or suction_flip "
                              f"({suction_flip}) with it")
-        return LearnerActs(learner, policy)
+        return LearnerActs(learner, policy, takeover_after)
+    if takeover_after:
+        raise ValueError(f"takeover_after ({takeover_after}) is for a learner (DAgger): give learner too")
     return NoisyPolicy(policy, noise, suction_flip) if noise or suction_flip else None  # validates both
 
 
@@ -244,6 +265,7 @@ class _AttemptSpec:
     suction_flip: float
     policy: Any = None  # None: the scripted expert, made once per worker
     learner: str | None = None  # DAgger: a model file, loaded once per worker
+    takeover_after: int = 0
 
 
 _WORKER: dict = {}  # a Ray worker's environment and expert, reused across its attempts
@@ -265,7 +287,8 @@ def _record_attempt(task: tuple[_AttemptSpec, int]) -> tuple[bool, Any]:
     if spec.learner is not None and _WORKER.get("learner_file") != spec.learner:
         _WORKER.update(learner_file=spec.learner, learner=load_policy(spec.learner, env.env))
     policy = spec.policy if spec.policy is not None else _WORKER["expert"]
-    noisy = _labeller(policy, spec.noise, spec.suction_flip, _WORKER.get("learner") if spec.learner else None)
+    noisy = _labeller(policy, spec.noise, spec.suction_flip, _WORKER.get("learner") if spec.learner else None,
+                      spec.takeover_after)
     env.labels = noisy
     result, options = _attempt(env, noisy or policy, noisy, spec.env_kwargs, spec.seed, index)
     keep = result.success or not spec.only_success
@@ -300,7 +323,8 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
                  root: str | os.PathLike | None = None, max_attempts: int | None = None, overwrite: bool = False,
                  policy=None, env_id: str = ENV_ID, noise: float = 0.0,
                  suction_flip: float = 0.0, ray_address: str | None = None,
-                 learner: str | os.PathLike | None = None, dataset_id: str | None = None) -> Recording:
+                 learner: str | os.PathLike | None = None, takeover_after: int = 0,
+                 dataset_id: str | None = None) -> Recording:
     """Record ``n_episodes`` episodes of the scripted expert (or ``policy``) as a Minari dataset.
 
     :param env_kwargs: keyword arguments of the environment (as ``--env-kwargs``)
@@ -326,6 +350,8 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
     :param suction_flip: with ``noise``, the probability per step of inverting the suction command
     :param learner: DAgger (module docstring): a saved SB3 model that acts, ``policy`` labelling each
         state; not with ``noise`` or ``suction_flip``
+    :param takeover_after: with ``learner``, the expert acts after this many steps without a placement, until
+        the next one (:class:`LearnerActs`; 0: never)
     :param ray_address: run the attempts as Ray tasks there (an :func:`agents.distributed.check_ray_address`
         value; module docstring); the same dataset as without
     :return: what was written (``seeds``: each kept episode's reset seed, also in its episode metadata,
@@ -358,7 +384,8 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
     base = gym.make(env_id, **env_kwargs)
     policy = policy if policy is not None else ScriptedExpert.for_env(base)
     try:
-        noisy = _labeller(policy, noise, suction_flip, None if learner is None else load_policy(learner, base))
+        noisy = _labeller(policy, noise, suction_flip, None if learner is None else load_policy(learner, base),
+                          takeover_after)
     except (ValueError, FileNotFoundError):
         base.close()
         raise
@@ -366,7 +393,8 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
     try:
         if ray_address is not None:
             spec = _AttemptSpec(env_id=env_id, env_kwargs=env_kwargs, seed=seed, only_success=only_success,
-                                noise=noise, suction_flip=suction_flip, policy=given, learner=learner)
+                                noise=noise, suction_flip=suction_flip, policy=given, learner=learner,
+                                takeover_after=takeover_after)
             buffers, seeds, attempts, successes = _record_on_ray(spec, n_episodes, attempts_cap, ray_address,
                                                                  progress)
         else:
@@ -395,7 +423,8 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
                           f"writing those", RuntimeWarning, stacklevel=2)
         name = type(policy).__name__
         if learner is not None:
-            name += f" labelling the states of {learner} (DAgger)"
+            name += f" labelling the states of {learner} (DAgger"
+            name += f", taking over after {takeover_after} steps without a placement)" if takeover_after else ")"
         elif noisy is not None:
             name += f" with DART noise {noise} (suction flip {suction_flip})"
         description = (f"{env_id} demonstrations by {name}: {len(buffers)} "

@@ -440,6 +440,23 @@ def test_dagger_executes_the_learners_actions_and_labels_the_experts(learner_fil
         np.testing.assert_array_equal(a.infos["expert_action"], b.infos["expert_action"])
 
 
+def test_dagger_hands_a_stall_to_the_expert_until_the_next_placement(learner_file, tmp_path):
+    from agents.recording import LearnerActs
+
+    settings = {"env_kwargs": {"start_layers": MAX_LAYERS, "steps_per_block": 30}, "only_success": False,
+                "progress": False, "learner": learner_file}
+    plain = load_demos(record_demos(1, path_or_id=tmp_path / "plain", seed=4, **settings).path)[0]
+    (ep,) = load_demos(record_demos(1, path_or_id=tmp_path / "takeover", seed=4, takeover_after=5, **settings).path)
+    labels = ep.infos["expert_action"][1:]
+    np.testing.assert_array_equal(ep.actions[:5], plain.actions[:5])  # the learner's first five steps
+    assert not np.all(ep.actions[:5] == labels[:5], axis=-1).any()
+    np.testing.assert_array_equal(ep.actions[5:], labels[5:])  # then the expert's, no block placed
+    with pytest.raises(ValueError, match=r"takeover_after must be an int >= 0 \(0: never\), got -1"):
+        LearnerActs(None, None, takeover_after=-1)
+    with pytest.raises(ValueError, match=r"takeover_after \(5\) is for a learner \(DAgger\)"):
+        record_demos(1, path_or_id=tmp_path / "no_learner", progress=False, takeover_after=5)
+
+
 def test_dagger_refuses_noise_and_a_missing_model(learner_file, tmp_path, capsys):
     with pytest.raises(ValueError, match=r"a learner \(DAgger\) acts as it is: give no noise \(0.3\)"):
         record_demos(1, path_or_id=tmp_path / "a", progress=False, learner=learner_file, noise=0.3)

@@ -87,3 +87,26 @@ def test_bad_parameters(demo_data):
                             ({"batch_size": 0}, "batch_size must be an int >= 1, got 0")):
         with pytest.raises(ValueError, match=message):
             DemoAnchor(cloning, **kwargs)
+
+
+@pytest.mark.parametrize("algo", ["sac", "td3"])
+def test_reinitialised_actor_forgets_its_cloning_and_is_seeded(demo_data, algo):
+    from agents.cloning import clone_actions, reinitialise_actor
+
+    obs, labels = demo_data
+    model = _model(algo)
+    clone_actions(model, obs, labels, epochs=300, seed=0)
+    cloned = _demo_mse(model, obs, labels)
+    rng_state = torch.get_rng_state()
+    reinitialise_actor(model, seed=5)
+    assert torch.equal(torch.get_rng_state(), rng_state)  # the global stream is untouched
+    first = _actor_state(model)
+    assert _demo_mse(model, obs, labels) > 3 * cloned  # the cloning is gone
+    reinitialise_actor(model, seed=5)
+    for k, v in model.actor.state_dict().items():
+        torch.testing.assert_close(v, first[k], rtol=0, atol=0)  # the same seed, the same weights
+    if algo == "td3":
+        for k, v in model.actor_target.state_dict().items():
+            torch.testing.assert_close(v, first[k], rtol=0, atol=0)
+    reinitialise_actor(model, seed=6)
+    assert any(not torch.equal(v, first[k]) for k, v in model.actor.state_dict().items())

@@ -7,6 +7,7 @@ episodes (``steps_per_block: 40``, so HER can sample after ``learning_starts: 50
 from __future__ import annotations
 
 import json
+import re
 import shutil
 import signal
 import subprocess
@@ -442,7 +443,7 @@ def test_dagger_rounds_after_the_clone_and_their_resume(demos, tmp_path, monkeyp
     run = train_from_argv(argv)
     out = capsys.readouterr().out
     (first,) = dagger.rounds_done(run)
-    assert "[dagger] round 0: the policy completed" in out and "interrupted" in out
+    assert re.search(r"\[dagger\] round 0: [01]/1 episodes completed", out) and "interrupted" in out
     assert first["pool_transitions"] == rec.transitions + first["learner_steps"]
     assert _progress(run) == first["learner_steps"] == load_model(run / f"{ENV}.zip").num_timesteps > 0
     # The clone is evaluated at 0, the policy after round 0 at its learner's steps.
@@ -467,6 +468,7 @@ def test_dagger_rounds_after_the_clone_and_their_resume(demos, tmp_path, monkeyp
     ({"rounds": 1}, "dagger rounds start from a clone"),  # no demonstrations
     ({"rounds": -1}, "dagger.rounds must be an int in [0, 100], got -1"),
     ({"rounds": 1, "every": 2}, "dagger has unknown keys ['every']"),
+    ({"rounds": 1, "refit": "warm"}, "dagger.refit must be one of fresh, continue, got 'warm'"),
 ])
 def test_a_bad_dagger_entry_is_refused(entry, message, tmp_path, capsys):
     conf = _write_yaml(tmp_path / "sac.yml", _tiny_hyperparams("sac", dagger=entry))
