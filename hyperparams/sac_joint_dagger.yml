@@ -14,7 +14,7 @@ JengaTower-v0:
   demos: {path: out/demos/dart_joint_3blocks, episodes: 300, noise: 0.5, suction_flip: 0.02, seed: 100000,
           env_kwargs: {blocks_per_episode: 3}}
   pretrain_epochs: 40
-  dagger: {rounds: 2, episodes: 10, epochs: 40}
+  dagger: {rounds: 3, episodes: 10, epochs: 40, refit: fresh, takeover_after: 150}
   eval_episodes: 50
   chain_eval: {episodes: 0, tower_every: 1, towers: 20}
   buffer_size: 1000  # no RL steps: the replay buffer is never filled
