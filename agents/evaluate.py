@@ -241,10 +241,12 @@ def _bar_chart(summary: dict[str, dict], path: Path) -> None:
            color="#4c72b0")
     collapse = [summary[n]["collapse_rate"] for n in names]
     ax.bar(x + 0.2, collapse, 0.4, label="collapse rate", color="#c44e52")
-    ax.set_xticks(x, [Path(n).stem if n.endswith(".zip") else n for n in names])
-    ax.set_ylim(0, 1.05)
+    # A model file by its name without the environment's suffix: models/bc_sac_JengaTower-v0.zip is bc_sac.
+    ax.set_xticks(x, [Path(n).stem.removesuffix(f"_{ENV_ID}") if n.endswith(".zip") else n for n in names])
+    ax.set_ylim(0, 1.25)  # room for the legend above the bars
+    ax.set_yticks(np.linspace(0, 1, 6))
     ax.set_ylabel("rate")
-    ax.legend(loc="upper right", fontsize=8)
+    ax.legend(loc="upper center", ncol=2, fontsize=8)
     ax.set_title(f"{ENV_ID}: the same seeds for every policy")
     fig.tight_layout()
     atomic_write(path, fig.savefig)

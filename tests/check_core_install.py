@@ -71,7 +71,7 @@ def check_the_report() -> None:
 
 
 def check_missing_extras_are_named() -> None:
-    _refused_with_one_line(_run("jenga-evaluate", "--policy", "models/sac_JengaTower-v0.zip", "--episodes", "1"),
+    _refused_with_one_line(_run("jenga-evaluate", "--policy", "models/bc_sac_JengaTower-v0.zip", "--episodes", "1"),
                            "train")
     _refused_with_one_line(_run("jenga-train", "--algo", "sac", "-n", "10"), "train")
     with tempfile.TemporaryDirectory() as out:

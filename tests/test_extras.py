@@ -57,7 +57,7 @@ def test_commands_check_their_extras_before_any_work(monkeypatch, tmp_path, caps
         training.main(["--algo", "sac", "-f", str(tmp_path)])
     assert "training needs the 'train' extra" in str(exc.value) and not list(tmp_path.iterdir())
     with pytest.raises(SystemExit) as exc:
-        evaluate.main(["--policy", str(REPO / "models" / "sac_JengaTower-v0.zip"), "--episodes", "1",
+        evaluate.main(["--policy", str(REPO / "models" / "bc_sac_JengaTower-v0.zip"), "--episodes", "1",
                        "--output", str(tmp_path / "eval")])
     assert "an SB3 model (loading, training or exporting one) needs the 'train' extra" in str(exc.value)
 
