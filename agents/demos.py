@@ -46,9 +46,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help="DART: probability per step of inverting the executed suction command (default 0)")
     parser.add_argument("--learner", metavar="MODEL",
                         help="DAgger: this saved SB3 model acts and the expert labels every state (no --noise)")
-    parser.add_argument("--takeover-after", type=int, metavar="STEPS",
+    parser.add_argument("--takeover-after", type=int, default=0, metavar="STEPS",
                         help="DAgger: the expert acts after STEPS steps without a placement, until the next "
-                             "(default: never)")
+                             "(default 0: never)")
     parser.add_argument("--max-attempts", type=int, help="episodes to try at most (default max(2 N, N + 20))")
     parser.add_argument("--overwrite", action="store_true", help="replace an existing dataset")
     add_ray_argument(parser, "the attempts")
