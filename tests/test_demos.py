@@ -175,7 +175,7 @@ def test_demo_settings_of_a_demos_entry_and_of_the_flags():
     assert demo_settings({"path": "p", "episodes": 1}) == {}
     parser = build_parser()
     args = parser.parse_args(["--episodes", "1", "--noise", "0.5", "--suction-flip", "0.1", "--seed", "7"])
-    assert demo_settings(args) == {"noise": 0.5, "suction_flip": 0.1, "seed": 7}
+    assert demo_settings(args) == {"noise": 0.5, "suction_flip": 0.1, "seed": 7, "takeover_after": 0}
     assert demo_settings(parser.parse_args(["--episodes", "1", "--learner", "m.zip"]))["learner"] == "m.zip"
     # Every setting is a flag (the dashed name, as agents.sweep writes it) defaulting to record_demos' default.
     defaults = inspect.signature(record_demos).parameters
