@@ -3,7 +3,7 @@
 :func:`record_demos` runs :class:`agents.scripted.ScriptedExpert` (or any policy with SB3's
 ``predict``) and writes what it kept with :func:`agents.dataset.write_dataset` (the format is in
 :mod:`agents.dataset`). Episode attempt ``i`` uses seed ``seed + i`` and the reset options of
-:func:`agents.evaluate.episode_options` (with ``start_layers`` "random", attempt ``i`` starts on
+:func:`agents.rollout.episode_options` (with ``start_layers`` "random", attempt ``i`` starts on
 layer ``i mod (max + 1)``), exactly as the evaluation runs them; each kept episode's seed and reset
 options are its Minari episode metadata (:func:`agents.dataset.episode_metadata`). A failed attempt is skipped
 (unless ``only_success=False``, ``--all``) and recording goes on with the next seed until N
@@ -329,7 +329,7 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
 
     :param env_kwargs: keyword arguments of the environment (as ``--env-kwargs``)
     :param seed: seed of the first attempt; attempt ``i`` uses ``seed + i`` and the evaluation's
-        reset options (:func:`agents.evaluate.episode_options`)
+        reset options (:func:`agents.rollout.episode_options`)
     :param action_mode: ``"cartesian"`` or ``"joint"``; default ``env_kwargs["action_mode"]``, else
         cartesian (giving both, different, is an error)
     :param only_success: keep only successful episodes, trying further seeds until ``n_episodes``

@@ -63,11 +63,10 @@ def run_episode(policy, env: gym.Env, seed: int, options: dict | None, name: str
         steps += 1
         if terminated or truncated:
             break
-    base = env.unwrapped
-    completes = base.layers_at_start * base.layout.blocks_per_layer + base.blocks_per_episode == base.layout.n_blocks
     return EpisodeResult(
         policy=name, seed=seed, start_layers=info["start_layers"], blocks_to_place=info["blocks_to_place"],
         blocks_placed=info["blocks_placed"], success=bool(info["is_success"]), collapsed=bool(info["collapsed"]),
-        completes_tower=bool(completes), tower_stood=info["tower_stood"], steps=steps, sim_time=float(info["sim_time"]),
+        completes_tower=bool(info["completes_tower"]), tower_stood=info["tower_stood"], steps=steps,
+        sim_time=float(info["sim_time"]),
         wall_time=time.perf_counter() - start, errors=list(info["placement_errors"]),
     )

@@ -179,7 +179,7 @@ class ScriptedExpert:
     def for_env(cls, env, settings: ExpertSettings | None = None) -> ScriptedExpert:
         """The expert for an environment of ``JengaTower-v0`` (wrapped or not) or a vector
         environment of them: its action mode, arm and tower."""
-        return cls(_env_attribute(env, "action_mode"), _env_attribute(env, "spec_arm"),
+        return cls(_env_attribute(env, "action_mode"), _env_attribute(env, "arm"),
                    _env_attribute(env, "layout"), settings)
 
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):

@@ -26,8 +26,10 @@ import sys
 import common  # also puts the checkout on sys.path
 import numpy as np
 
-from jenga_gym.envs.jenga_tower import _HOME_TOOL as HOME_TOOL  # m: where an episode starts
-from jenga_gym.envs.jenga_tower import JengaTowerEnv
+from jenga_gym.envs.jenga_tower import (
+    HOME_TOOL,  # m: where an episode starts
+    JengaTowerEnv,
+)
 from jenga_gym.kinematics import ArmSpec, inverse_kinematics
 from jenga_gym.sim.arm import Arm
 from jenga_gym.sim.scene import FeederConfig

@@ -69,7 +69,7 @@ with quiet_stdout():
 
     import jenga_gym  # noqa: F401  (registers JengaTower-v0)
     from agents.scripted import ScriptedExpert
-    from jenga_gym.envs import jenga_tower
+    from jenga_gym.envs import controllers, jenga_tower, observation, placement
     from jenga_gym.sim import arm, blocks, scene, suction, world
 
     try:
@@ -120,17 +120,18 @@ TARGETS: tuple[tuple[Any, str, str], ...] = (
     (jenga_tower.JengaTowerEnv, "step", "env.step own code (checks, clip, bookkeeping)"),
     (jenga_tower.JengaTowerEnv, "reset", "reset: env own code"),
     (jenga_tower.JengaTowerEnv, "_start_block", "feeder: next block"),
-    (jenga_tower.JengaTowerEnv, "_read_state", "state reads (joints, tool, block poses, velocities)"),
-    (jenga_tower.JengaTowerEnv, "_judge", "judging (placement, drift), reward, info"),
-    (jenga_tower.JengaTowerEnv, "compute_reward", "judging (placement, drift), reward, info"),
+    (scene.JengaScene, "read", "state reads (joints, tool, block poses, velocities)"),
+    (placement.PlacementTask, "judge", "judging (placement, drift), reward, info"),
+    (placement.PlacementTask, "reward_terms", "judging (placement, drift), reward, info"),
     (jenga_tower.JengaTowerEnv, "_info", "judging (placement, drift), reward, info"),
     (jenga_tower.JengaTowerEnv, "_stand_test", "stand test own code"),
-    (jenga_tower.JengaTowerEnv, "_joint_goal", "IK + action mapping"),
-    (jenga_tower.JengaTowerEnv, "_reachable_q", "IK + action mapping"),
-    (jenga_tower.JengaTowerEnv, "_ik_or_none", "IK + action mapping"),
-    (jenga_tower.JengaTowerEnv, "_goal_pose", "forward kinematics of the joint goal"),
+    (controllers.CartesianController, "joint_goal", "IK + action mapping"),
+    (controllers.JointController, "joint_goal", "IK + action mapping"),
+    (controllers.CartesianController, "_reachable_q", "IK + action mapping"),
+    (controllers.CartesianController, "_ik_or_none", "IK + action mapping"),
+    (controllers.GoalPose, "__call__", "forward kinematics of the joint goal"),
     (jenga_tower.JengaTowerEnv, "_observation", "observation building"),
-    (jenga_tower.JengaTowerEnv, "_tower_top", "observation building"),
+    (observation.ObservationBuilder, "build", "observation building"),
 )
 WRAPPERS = "gymnasium wrappers (checker, order enforcing)"
 LABELS = "(the profiler's own state labels, not in the env)"

@@ -123,6 +123,13 @@ class ArmSpec:
         object.__setattr__(self, "_ik_bounds", bounds)
         object.__setattr__(self, "_ik_consts", (
             self.d4 + self.d5 - self.d1, self.d2 * self.d2 + self.d3 * self.d3, 2.0 * self.d2 * self.d3))
+        # ... and of the single-configuration forward kinematics, which runs every step: per DH row
+        # (a, cos alpha, sin alpha, -sin alpha d, cos alpha d, theta offset), as _dh_transform snaps them.
+        rows = []
+        for a, alpha, d, offset in dh_table(self).tolist():
+            ca, sa = round(math.cos(alpha), 15), round(math.sin(alpha), 15)
+            rows.append((a, ca, sa, -sa * d, ca * d, offset))
+        object.__setattr__(self, "_fk_rows", tuple(rows))
 
     @classmethod
     def table2(cls) -> ArmSpec:
@@ -137,9 +144,6 @@ class ArmSpec:
     def limits(self) -> np.ndarray:
         """Joint limits as a (5, 2) array of [min, max] (rad)."""
         return np.array([self.q_min, self.q_max]).T
-
-
-DEFAULT_SPEC = ArmSpec()
 
 
 def dh_table(spec: ArmSpec | None = None) -> np.ndarray:
@@ -160,6 +164,9 @@ def dh_table(spec: ArmSpec | None = None) -> np.ndarray:
             [0.0, math.pi, -s.d5, 0.0],
         ]
     )
+
+
+DEFAULT_SPEC = ArmSpec()  # after dh_table, which making one calls
 
 
 def _as_joint_array(q) -> np.ndarray:
@@ -215,11 +222,32 @@ def chain_frames(q, spec: ArmSpec | None = None) -> np.ndarray:
 def forward_kinematics(q, spec: ArmSpec | None = None) -> np.ndarray:
     """Tool transform: frame {E} in frame {0}.
 
+    One configuration (an array of shape (5,)) takes a scalar path, as :func:`inverse_kinematics`
+    does: the same operations and matrix products as the batched path, on DH matrices built from
+    Python floats, so the same result to the last bit without numpy's per-call overhead (the
+    environment runs it every step).
+
     :param q: joint angles, shape (..., 5) (rad)
     :param spec: the arm; default ``ArmSpec()``
     :return: homogeneous transforms of shape (..., 4, 4)
     """
+    if type(q) is np.ndarray and q.shape == (N_JOINTS,) and q.dtype == np.float64:
+        return _fk_single(q.tolist(), spec or DEFAULT_SPEC)
     return chain_frames(q, spec)[..., -1, :, :]
+
+
+def _fk_single(q: list[float], s: ArmSpec) -> np.ndarray:
+    """:func:`forward_kinematics` of one configuration, ``q`` a list of 5 floats."""
+    if not all(_isfinite(v) for v in q):
+        raise ValueError(f"joint angles must be finite, got {np.array(q)}")
+    current = np.eye(4)
+    cos, sin = math.cos, math.sin
+    for (a, ca, sa, y, z, offset), qi in zip(s._fk_rows, [*q, 0.0], strict=True):
+        theta = qi + offset
+        ct, st = cos(theta), sin(theta)
+        current = current @ np.array([[ct, -st, 0.0, a], [st * ca, ct * ca, -sa, y],
+                                      [st * sa, ct * sa, ca, z], [0.0, 0.0, 0.0, 1.0]])
+    return current
 
 
 def fold_yaw(angle):

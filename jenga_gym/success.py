@@ -40,8 +40,16 @@ CRITERIA = SuccessCriteria()
 
 
 def block_yaw(quaternions: np.ndarray) -> np.ndarray:
-    """Heading of the long axis (local x) of blocks with quaternions (..., 4) (x, y, z, w) (rad)."""
-    x, y, z, w = np.moveaxis(np.asarray(quaternions, dtype=float), -1, 0)
+    """Heading of the long axis (local x) of blocks with quaternions (..., 4) (x, y, z, w) (rad).
+
+    One quaternion (an array of shape (4,)) takes a scalar path: the same operations, so the same
+    result to the last bit, without the array handling's per-call overhead (the environment runs
+    it every step).
+    """
+    if type(quaternions) is np.ndarray and quaternions.shape == (4,):
+        x, y, z, w = quaternions.tolist()
+    else:
+        x, y, z, w = np.moveaxis(np.asarray(quaternions, dtype=float), -1, 0)
     r00 = 1.0 - 2.0 * (y * y + z * z)
     r10 = 2.0 * (x * y + z * w)
     return np.arctan2(r10, r00)

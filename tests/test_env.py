@@ -29,7 +29,7 @@ SPEC = ArmSpec()
 INFO_KEYS = {
     "is_success", "blocks_placed", "blocks_to_place", "slot", "placement_errors", "block_xy_error",
     "block_z_error", "block_yaw_error", "block_settled", "block_held", "reach_distance", "disturbance",
-    "tower_drift", "collapsed", "tower_stood", "start_layers", "sim_time",
+    "tower_drift", "collapsed", "tower_stood", "completes_tower", "start_layers", "sim_time",
     "reward_distance", "reward_yaw", "reward_reach", "reward_placed",
 }
 REWARD_TERMS = ("reward_distance", "reward_yaw", "reward_reach", "reward_placed")
@@ -986,3 +986,30 @@ def test_start_held_curriculum():
     for bad in (-0.1, 1.5, True, "yes"):
         with pytest.raises(ValueError, match="start_held must be a probability"):
             JengaTowerEnv(start_held=bad).close()
+
+
+def test_arm_argument_and_its_deprecated_spec_alias():
+    long_arm = ArmSpec(d2=0.22, d3=0.27)
+    env = JengaTowerEnv(arm=long_arm)
+    try:
+        assert env.arm is long_arm and env.spec_arm is long_arm
+    finally:
+        env.close()
+    with pytest.warns(DeprecationWarning, match="arm="):
+        env = JengaTowerEnv(spec=long_arm)
+    try:
+        assert env.arm is long_arm
+    finally:
+        env.close()
+    with pytest.raises(ValueError, match="arm= only"):
+        JengaTowerEnv(arm=long_arm, spec=long_arm)
+
+
+def test_info_says_whether_the_episode_completes_the_tower():
+    for layers, blocks, completes in ((17, 3, True), (17, 1, False), (0, 1, False)):
+        env = JengaTowerEnv(start_layers=layers, blocks_per_episode=blocks)
+        try:
+            _, info = env.reset(seed=0)
+            assert info["completes_tower"] is completes
+        finally:
+            env.close()

@@ -121,7 +121,7 @@ TALL_BLOCKS = TowerLayout(block=BlockSpec(height=0.02), n_layers=12)
 def test_for_env_takes_the_action_mode_arm_and_tower():
     from stable_baselines3.common.vec_env import DummyVecEnv
 
-    env = gym.make(ENV_ID, action_mode="joint", spec=LONG_ARM, layout=TALL_BLOCKS)
+    env = gym.make(ENV_ID, action_mode="joint", arm=LONG_ARM, layout=TALL_BLOCKS)
     try:
         for expert in (ScriptedExpert.for_env(env), load_policy("scripted", env)):
             assert isinstance(expert, ScriptedExpert)
@@ -130,14 +130,14 @@ def test_for_env_takes_the_action_mode_arm_and_tower():
     finally:
         env.close()
     settings = ExpertSettings(approach_height=0.05)
-    venv = DummyVecEnv([lambda: gym.make(ENV_ID, action_mode="joint", spec=ArmSpec.table2())] * 2)
+    venv = DummyVecEnv([lambda: gym.make(ENV_ID, action_mode="joint", arm=ArmSpec.table2())] * 2)
     try:
         expert = ScriptedExpert.for_env(venv, settings)  # through get_attr
         assert expert.action_mode == "joint" and expert.spec == ArmSpec.table2() and expert.settings is settings
         assert expert.layout == TowerLayout()
     finally:
         venv.close()
-    gym_venv = gym.vector.SyncVectorEnv([lambda: gym.make(ENV_ID, spec=LONG_ARM)])
+    gym_venv = gym.vector.SyncVectorEnv([lambda: gym.make(ENV_ID, arm=LONG_ARM)])
     try:
         assert ScriptedExpert.for_env(gym_venv).spec == LONG_ARM
     finally:
@@ -147,9 +147,9 @@ def test_for_env_takes_the_action_mode_arm_and_tower():
 def test_for_env_refuses_a_vector_env_of_different_arms():
     from stable_baselines3.common.vec_env import DummyVecEnv
 
-    venv = DummyVecEnv([lambda: gym.make(ENV_ID), lambda: gym.make(ENV_ID, spec=LONG_ARM)])
+    venv = DummyVecEnv([lambda: gym.make(ENV_ID), lambda: gym.make(ENV_ID, arm=LONG_ARM)])
     try:
-        with pytest.raises(ValueError, match="differ in 'spec_arm'"):
+        with pytest.raises(ValueError, match="differ in 'arm'"):
             ScriptedExpert.for_env(venv)
     finally:
         venv.close()
@@ -160,7 +160,7 @@ def test_for_env_refuses_a_vector_env_of_different_arms():
 def test_joint_mode_expert_places_blocks_on_the_envs_arm(spec, how):
     # With the default arm's IK instead, the joint goals it sends miss on the long arm (0 of 3).
     # Table 2's wider q3, q4 limits are never needed here: that case checks the fix breaks nothing.
-    env = gym.make(ENV_ID, action_mode="joint", spec=spec)
+    env = gym.make(ENV_ID, action_mode="joint", arm=spec)
     expert = ScriptedExpert.for_env(env) if how == "for_env" else load_policy("scripted", env)
     try:
         for seed, layers in ((0, 0), (1, 9)):
@@ -346,7 +346,7 @@ for t in range(200):
     obs, reward, terminated, truncated, info = env.step(action)
     if terminated or truncated:
         break
-frozen = env.unwrapped._block in env.unwrapped.scene.blocks.frozen
+frozen = env.unwrapped.task.block in env.unwrapped.scene.blocks.frozen
 print("RESULT", info["is_success"], frozen, t + 1, flush=True)
 """
 

@@ -19,8 +19,8 @@ from jenga_gym.tower import TowerLayout
 
 SPEC = ArmSpec()
 LAYOUT = TowerLayout()
-HOME = inverse_kinematics((-0.09, 0.24, 0.30), None)
-H = 0.015  # block height
+HOME = inverse_kinematics(jenga_tower.HOME_TOOL, None)
+H = LAYOUT.block.height
 BLOCK_MASS = LAYOUT.block.mass
 
 

@@ -12,14 +12,15 @@ import pytest
 
 import jenga_gym  # noqa: F401  (registers JengaTower-v0)
 from agents.scripted import ScriptedExpert
-from jenga_gym.envs.jenga_tower import _GoalKinematics, _quat_yaw
+from jenga_gym.envs.jenga_tower import HOME_TOOL
 from jenga_gym.kinematics import ArmSpec, forward_kinematics, frame_yaw, inverse_kinematics
 from jenga_gym.sim import JengaScene, PhysicsConfig
 from jenga_gym.sim.arm import TOOL_LINK_INDEX
 from jenga_gym.success import block_yaw
+from jenga_gym.tower import TowerLayout
 
-HOME = inverse_kinematics((-0.09, 0.24, 0.30), None)
-H = 0.015
+HOME = inverse_kinematics(HOME_TOOL, None)
+H = TowerLayout().block.height
 
 
 def _drive(scene, target, suction, steps=150, stop_when_held=False):
@@ -287,44 +288,24 @@ def test_kept_world_after_a_stand_and_a_held_block_equals_a_fresh_one():
 # --------------------------------------------------------------------------- faster, identical helpers
 
 
-def test_goal_kinematics_equals_forward_kinematics_to_the_last_bit():
+def test_single_configuration_forward_kinematics_equals_the_batched_path_to_the_last_bit():
     spec = ArmSpec()
-    fk = _GoalKinematics(spec)
-    rng = np.random.default_rng(0)
-    for q in rng.uniform(spec.q_min, spec.q_max, size=(500, 5)):
-        T = forward_kinematics(q, spec)
-        position, yaw = fk.tool_pose(q)
-        assert np.array_equal(position, T[:3, 3]) and yaw == frame_yaw(T)
+    qs = np.random.default_rng(0).uniform(spec.q_min, spec.q_max, size=(500, 5))
+    batched = forward_kinematics(qs, spec)
+    for q, T_batched in zip(qs, batched, strict=True):
+        T = forward_kinematics(q, spec)  # the scalar path
+        assert np.array_equal(T, T_batched) and np.array_equal(T, forward_kinematics(q[None], spec)[0])
+        assert frame_yaw(T) == frame_yaw(T_batched)
+    with pytest.raises(ValueError, match="finite"):
+        forward_kinematics(np.array([0.0, np.nan, 0.0, 0.0, 0.0]), spec)
 
 
-def test_quat_yaw_equals_block_yaw_to_the_last_bit():
-    rng = np.random.default_rng(1)
-    quats = rng.normal(size=(500, 4))
+def test_single_quaternion_block_yaw_equals_the_batched_path_to_the_last_bit():
+    quats = np.random.default_rng(1).normal(size=(500, 4))
     quats /= np.linalg.norm(quats, axis=1, keepdims=True)
-    assert all(_quat_yaw(tuple(q)) == float(block_yaw(q)) for q in quats)
-
-
-def test_plan_substeps_matches_the_array_formula():
-    scene = JengaScene(physics=PhysicsConfig())
-    try:
-        scene.reset(np.random.default_rng(0), 0, HOME)
-        arm = scene.arm
-        rng = np.random.default_rng(2)
-        for _ in range(200):
-            arm.set_goal(arm.setpoint + rng.uniform(-0.6, 0.6, 5))
-            s0, v0, goal = arm.setpoint.copy(), arm.setpoint_velocity.copy(), arm.goal.copy()
-            steps = np.array(arm.plan_substeps(20, 1 / 480))
-            # The array formula the scalar code replaced.
-            T, err = 20 / 480, goal - s0
-            duration = max(T, float(np.max(np.abs(err) / arm._v_max)),
-                           float(np.max(np.sqrt(2.0 * np.abs(err) / arm.max_acceleration))))
-            dv = err / duration - v0
-            worst, limit = float(np.max(np.abs(dv))), arm.max_acceleration * T
-            v = v0 + (dv * (limit / worst) if worst > limit else dv)
-            expected = s0 + np.outer(np.arange(1, 21) * (1 / 480), v)
-            assert np.array_equal(steps, expected) and np.array_equal(arm.setpoint_velocity, v)
-    finally:
-        scene.close()
+    batched = block_yaw(quats)
+    assert all(block_yaw(q) == yaw for q, yaw in zip(quats, batched, strict=True))
+    assert all(block_yaw(tuple(q)) == yaw for q, yaw in zip(quats[:20], batched[:20], strict=True))
 
 
 def test_frozen_block_poses_are_the_simulators():

@@ -113,6 +113,48 @@ def test_data_flows_one_way():
     assert "pybullet" not in kinematics
 
 
+def _imports_pybullet(path: Path) -> bool:
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.Import) and any(a.name.split(".")[0] == "pybullet" for a in node.names):
+            return True
+        if isinstance(node, ast.ImportFrom) and (node.module or "").split(".")[0] == "pybullet":
+            return True
+    return False
+
+
+def test_the_simulation_owns_every_pybullet_call():
+    modules = _project_modules()
+    users = sorted(name for name, path in modules.items() if _imports_pybullet(path))
+    assert users and all(name.startswith("jenga_gym.sim.") for name in users), users
+
+
+# The env's parts: what composes the episode, and the pieces it composes.
+ENV_PARTS = ("jenga_gym.envs.controllers", "jenga_gym.envs.placement", "jenga_gym.envs.observation")
+_SCENE_INTERNALS = {"arm", "suction", "blocks", "world"}
+
+
+def test_controllers_tasks_and_observations_import_no_agent_and_no_env():
+    graph = import_graph()
+    for module in ENV_PARTS:
+        assert module in graph, module
+        assert not any(e.startswith("agents") or e == "jenga_gym.envs.jenga_tower" for e in graph[module]), \
+            (module, graph[module])
+
+
+def test_the_env_uses_the_scene_through_its_own_methods():
+    """No private name of the simulation is imported into jenga_gym.envs, and nothing there reaches
+    through the scene to its arm, suction, blocks or world."""
+    for path in sorted((ROOT / "jenga_gym" / "envs").glob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(), str(path))):
+            if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("jenga_gym.sim"):
+                private = [a.name for a in node.names if a.name.startswith("_")]
+                assert not private, (path.name, private)
+            if isinstance(node, ast.Attribute) and node.attr in _SCENE_INTERNALS:
+                inner = node.value
+                owner = inner.attr if isinstance(inner, ast.Attribute) else getattr(inner, "id", None)
+                assert owner != "scene", f"{path.name}:{node.lineno}: scene.{node.attr}"
+
+
 def _console_scripts() -> dict[str, str]:
     return tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["scripts"]
 

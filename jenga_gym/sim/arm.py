@@ -4,8 +4,6 @@ jumps at the control rate give acceleration spikes of over 100 m/s^2 at the tool
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pybullet as p
 
@@ -38,7 +36,6 @@ class Arm:
         self._q_min = np.array(self.spec.q_min)
         self._q_max = np.array(self.spec.q_max)
         self._v_max = np.array(self.spec.velocity_limits)
-        self._v_max_list = self._v_max.tolist()
         self._forces = list(self.spec.effort_limits)
         self._gains = [position_gain] * 5
         self._velocity_list = [0.0] * 5
@@ -79,33 +76,25 @@ class Arm:
         """Advance the setpoint toward the goal for one control step of ``n`` physics steps:
         speed and acceleration limited, slowing down to stop at the goal.
 
-        :return: setpoints for each physics step, n lists of 5
+        :return: setpoints for each physics step, n lists of 5 (rad)
         """
         T = n * dt
-        # Scalar arithmetic on lists: the same operations as the array form, without numpy's
-        # per-call overhead at 5 elements (the result is the same to the last bit).
-        setpoint, goal = self.setpoint.tolist(), self.goal.tolist()
-        err = [g - s for g, s in zip(goal, setpoint, strict=True)]
+        s0, v0 = self.setpoint, self.setpoint_velocity
+        err = self.goal - s0
         # All joints move together on the line to the goal, so the tool keeps to its path (and
         # stays pointing down) while the servos respect their speed and acceleration limits:
         # the slowest joint sets the pace, which also slows down in time to stop at the goal.
-        abs_err = [abs(e) for e in err]
-        duration = max(T, max(e / v for e, v in zip(abs_err, self._v_max_list, strict=True)),
-                       max(math.sqrt(2.0 * e / self.max_acceleration) for e in abs_err))
-        v_old = self.setpoint_velocity.tolist()
-        dv = [e / duration - v for e, v in zip(err, v_old, strict=True)]
-        worst = max(abs(x) for x in dv)
-        limit = self.max_acceleration * T
-        if worst > limit:
-            factor = limit / worst
-            v = [vo + x * factor for vo, x in zip(v_old, dv, strict=True)]
-        else:
-            v = [vo + x for vo, x in zip(v_old, dv, strict=True)]
-        steps = [[s + (k * dt) * vj for s, vj in zip(setpoint, v, strict=True)] for k in range(1, n + 1)]
-        self.setpoint = np.array(steps[-1])
-        self.setpoint_velocity = np.array(v)
-        self._velocity_list = v
-        return steps  # lists: PyBullet converts them faster than numpy rows
+        abs_err = np.abs(err)
+        duration = max(T, float(np.max(abs_err / self._v_max)),
+                       float(np.max(np.sqrt(2.0 * abs_err / self.max_acceleration))))
+        dv = err / duration - v0
+        worst, limit = float(np.max(np.abs(dv))), self.max_acceleration * T
+        v = v0 + (dv * (limit / worst) if worst > limit else dv)
+        steps = s0 + np.outer(np.arange(1, n + 1) * dt, v)
+        self.setpoint = steps[-1].copy()
+        self.setpoint_velocity = v
+        self._velocity_list = v.tolist()
+        return steps.tolist()  # lists: PyBullet converts them faster than numpy rows
 
     def command(self, setpoint: np.ndarray) -> None:
         """Servo targets for the next physics step."""

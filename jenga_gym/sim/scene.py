@@ -15,7 +15,7 @@ from jenga_gym.sim.suction import Suction
 from jenga_gym.sim.world import World
 from jenga_gym.tower import TowerLayout
 
-__all__ = ["FeederConfig", "JengaScene"]
+__all__ = ["FeederConfig", "JengaScene", "SceneState"]
 
 _REST_ANGULAR_SPEED = 0.1  # rad/s: 3.75 mm/s at a block's end
 # Seeded noise of the blocks of a pre-built tower: well inside the 0.8 mm gap.
@@ -59,6 +59,34 @@ class FeederConfig:
         object.__setattr__(self, "position", position)
         if not is_finite_number(self.yaw):
             raise ValueError(f"feeder yaw must be a finite angle (rad), got {self.yaw!r}")
+
+
+@dataclass(slots=True)
+class SceneState:
+    """What the environment reads of the scene after a step (SI units, world frame).
+
+    :param q: joint angles (rad)
+    :param qd: joint speeds (rad/s)
+    :param joint_goal: the servos' commanded goal (rad)
+    :param tool_position: tool tip, frame {E} (m)
+    :param tool_quaternion: frame {E}'s orientation (x, y, z, w)
+    :param block_positions: every block's centre, shape (n, 3) (m)
+    :param block_quaternions: every block's orientation, shape (n, 4)
+    :param block_velocity: the asked-for block's linear velocity (m/s)
+    :param suction_on: the vacuum is on
+    :param held: the held block's index, or None
+    """
+
+    q: np.ndarray
+    qd: np.ndarray
+    joint_goal: np.ndarray
+    tool_position: np.ndarray
+    tool_quaternion: np.ndarray
+    block_positions: np.ndarray
+    block_quaternions: np.ndarray
+    block_velocity: np.ndarray
+    suction_on: bool
+    held: int | None
 
 
 class JengaScene:
@@ -161,6 +189,34 @@ class JengaScene:
         self.suction.set(True)
         self.suction.attach(index)
         return index
+
+    # -- reading ---------------------------------------------------------------------------
+    def read(self, block: int) -> SceneState:
+        """The arm, the suction and every block now, with block ``block``'s velocity."""
+        q, qd = self.arm.joint_state()
+        tool_position, tool_quaternion = self.arm.tool_pose()
+        positions, quaternions = self.blocks.poses()
+        v, _ = self.blocks.velocities([block])
+        return SceneState(q, qd, self.arm.goal, tool_position, tool_quaternion, positions, quaternions, v[0],
+                          self.suction.on, self.suction.held)
+
+    def block_poses(self) -> tuple[np.ndarray, np.ndarray]:
+        """Every block's centre (n, 3) (m) and quaternion (n, 4) (x, y, z, w)."""
+        return self.blocks.poses()
+
+    @property
+    def held(self) -> int | None:
+        """The index of the block in the cup, or None."""
+        return self.suction.held
+
+    @property
+    def sim_time(self) -> float:
+        """Simulated time since the episode's start (s)."""
+        return self.world.sim_time
+
+    def render(self, width: int, height: int) -> np.ndarray:
+        """An RGB frame (height, width, 3) of the scene's camera."""
+        return self.world.render(width, height)
 
     # -- stepping -------------------------------------------------------------------------
     def step(self, q_goal: np.ndarray, suction_on: bool) -> None:
