@@ -1,8 +1,9 @@
 """The scripted expert: pick and place with the report's analytic inverse kinematics.
 
 It reads only the observation and keeps no memory: each step it works out from what it sees
-which phase it is in (approach, descend and attach, lift, carry while turning to the layer's
-yaw, descend, release, retreat), so it recovers by itself when a block slips or drops. Its
+which phase it is in (:class:`Phase`: approach, descend and attach, lift, carry while turning to the
+layer's yaw, descend, release, retreat), so it recovers by itself when a block slips or drops. The
+phase of its last action is :attr:`ScriptedExpert.phase`, so a stalled build says where it stalled. Its
 distances and tolerances are the named :class:`ExpertSettings`; the arm, the tower and the
 action scales are the environment's (:meth:`ScriptedExpert.for_env`).
 ``python -m agents.scripted --output build.gif`` records it building.
@@ -11,10 +12,10 @@ action scales are the environment's (:meth:`ScriptedExpert.for_env`).
 from __future__ import annotations
 
 import argparse
+import enum
 import math
-import numbers
-import sys
 from dataclasses import dataclass, fields
+from typing import NamedTuple
 
 import numpy as np
 
@@ -25,8 +26,9 @@ from jenga_gym.extras import exits_on_missing_extra
 from jenga_gym.kinematics import ArmSpec, UnreachableError, inverse_kinematics, q5_for_heading
 from jenga_gym.sim.config import is_finite_number
 from jenga_gym.tower import TowerLayout
+from jenga_gym.validation import is_int_in
 
-__all__ = ["ExpertSettings", "ScriptedExpert", "main"]
+__all__ = ["ExpertSettings", "Phase", "ScriptedExpert", "main"]
 
 
 @dataclass(frozen=True)
@@ -106,7 +108,7 @@ class ExpertSettings:
         for f in fields(self):
             name, value = f.name, getattr(self, f.name)
             if name == "grasp_headings":
-                if isinstance(value, bool) or not (isinstance(value, numbers.Integral) and 1 <= value <= 3600):
+                if not is_int_in(value, 1, 3600):
                     raise ValueError(f"ExpertSettings.grasp_headings must be an int in [1, 3600], got {value!r}")
             elif name == "release_band":
                 band = tuple(value)
@@ -143,6 +145,31 @@ def _env_attribute(env, name: str):
     return getattr(env.unwrapped, name)
 
 
+class Phase(enum.Enum):
+    """What the expert is doing, as :meth:`ScriptedExpert._plan` works it out from the observation."""
+
+    APPROACH = "approach"  # to the approach height above the block, turning to the grasp heading
+    REAPPROACH = "reapproach"  # off the block on the way down: rise before lining up again
+    PICK = "pick"  # down onto the block with the vacuum on; contact seals the cup
+    LIFT = "lift"  # holding, off the placing point: up to the carry height first
+    CARRY = "carry"  # holding: over the slot at the carry height, turning to the placing heading
+    PLACE = "place"  # holding, over the slot: down to the release height
+    RELEASE = "release"  # in the release band over the slot: vacuum off
+    RETREAT = "retreat"  # the block rests in its slot: back off upwards
+    CLEAR_TOWER = "clear_tower"  # over the tower after a placement: up clear of its top
+    LEAVE_TOWER = "leave_tower"  # clear of the tower's top: over to the next block
+
+
+class _Plan(NamedTuple):
+    """The next waypoint of the tool."""
+
+    waypoint: np.ndarray  # tool position (m)
+    yaw: float  # tool heading (rad)
+    suction: bool  # vacuum on
+    max_step: float  # largest step toward the waypoint (m)
+    phase: Phase
+
+
 class ScriptedExpert:
     """An analytic pick-and-place policy with Stable-Baselines3's ``predict`` interface.
 
@@ -161,6 +188,7 @@ class ScriptedExpert:
             if value is not None and not isinstance(value, cls):
                 raise TypeError(f"{what} must be {cls.__name__} or None, got {type(value).__name__}")
         self.action_mode = action_mode
+        self.phases: list[Phase] = []  # of the last predict's observations, in order
         self.spec = spec or ArmSpec()
         self.layout = layout or TowerLayout()
         self.settings = settings or ExpertSettings()
@@ -189,13 +217,20 @@ class ScriptedExpert:
         """
         obs = observation["observation"] if isinstance(observation, dict) else observation
         obs = np.asarray(obs, dtype=np.float64)
+        self.phases = []
         if obs.ndim == 1:
             return self._act(obs), state
         return np.stack([self._act(o) for o in obs]), state
 
+    @property
+    def phase(self) -> Phase | None:
+        """The phase of the last action (of the first environment's, for a batch); None before any."""
+        return self.phases[0] if self.phases else None
+
     # -- one environment ------------------------------------------------------------------
     def _act(self, o: np.ndarray) -> np.ndarray:
-        waypoint, yaw, suction, max_step = self._plan(o)
+        waypoint, yaw, suction, max_step, phase = self._plan(o)
+        self.phases.append(phase)
         # One step along the straight line from the commanded tool target to the waypoint.
         command = obs_field(o, "target_tool_position")
         cmd_yaw = math.atan2(*obs_field(o, "target_tool_yaw_cos_sin")[::-1])
@@ -240,8 +275,8 @@ class ScriptedExpert:
         q5 = self._folded_q5(yaw, q1)
         return min(self.spec.q_max[4] - q5, q5 - self.spec.q_min[4])
 
-    def _plan(self, o: np.ndarray) -> tuple[np.ndarray, float, bool, float]:
-        """(tool waypoint (m), tool yaw (rad), suction on, largest step (m)) for this observation."""
+    def _plan(self, o: np.ndarray) -> _Plan:
+        """Where the tool goes next for this observation, and in which phase."""
         s, h = self.settings, self._block_height
         tool = obs_field(o, "tool_position")
         tool_yaw = math.atan2(*obs_field(o, "tool_yaw_cos_sin")[::-1])
@@ -260,7 +295,8 @@ class ScriptedExpert:
             turned = abs(math.remainder(block_yaw - slot_yaw, math.pi))
             if math.hypot(off[0], off[1]) < s.placed_xy and abs(off[2]) < s.placed_z and turned < s.placed_yaw:
                 # Released in its slot: back off upwards, vacuum off.
-                return np.array([tool[0], tool[1], carry_z + s.retreat_height]), tool_yaw, False, fast
+                return _Plan(np.array([tool[0], tool[1], carry_z + s.retreat_height]), tool_yaw, False, fast,
+                             Phase.RETREAT)
             top = block + np.array([0.0, 0.0, h / 2])
             q1_pick = math.atan2(-top[0], top[1])
             grasp = self._grasp_offset(block_yaw, slot_yaw, q1_pick, q1_slot)
@@ -270,17 +306,19 @@ class ScriptedExpert:
             if xy_err > s.off_target_xy and math.hypot(*(tool[:2] - slot[:2])) < s.tower_radius:
                 # Over the tower (just after a placement): clear its top before moving sideways.
                 if tool[2] < carry_z - s.tower_clear_margin:
-                    return np.array([tool[0], tool[1], carry_z + s.tower_clear_margin]), tool_yaw, False, fast
-                return np.array([top[0], top[1], carry_z + s.tower_clear_margin]), yaw, False, fast
+                    return _Plan(np.array([tool[0], tool[1], carry_z + s.tower_clear_margin]), tool_yaw, False, fast,
+                                 Phase.CLEAR_TOWER)
+                return _Plan(np.array([top[0], top[1], carry_z + s.tower_clear_margin]), yaw, False, fast,
+                             Phase.LEAVE_TOWER)
             descending = tool[2] < top[2] + s.approach_height - s.descent_depth
             if xy_err > (s.pick_xy_descending if descending else s.pick_xy) or yaw_err > s.pick_yaw:
                 if descending and xy_err > s.off_target_xy:
                     rise = top[2] + s.approach_height + s.reapproach_rise
-                    return np.array([tool[0], tool[1], rise]), yaw, False, fast
-                return np.array([top[0], top[1], top[2] + s.approach_height]), yaw, False, fast
+                    return _Plan(np.array([tool[0], tool[1], rise]), yaw, False, fast, Phase.REAPPROACH)
+                return _Plan(np.array([top[0], top[1], top[2] + s.approach_height]), yaw, False, fast, Phase.APPROACH)
             # Above the block: go down onto it with the vacuum on; contact seals the cup.
             step = fast if tool[2] > top[2] + s.pick_slow_zone else s.slow_step
-            return np.array([top[0], top[1], top[2] - s.press_depth]), yaw, True, step
+            return _Plan(np.array([top[0], top[1], top[2] - s.press_depth]), yaw, True, step, Phase.PICK)
 
         # Holding: where must the tool go so that the block lands in its slot?
         # The block sits where the cup sealed: keep that offset, turned to the placing heading.
@@ -293,13 +331,13 @@ class ScriptedExpert:
         descending = tool[2] < carry_z - s.descent_depth and xy_err < s.off_target_xy
         if xy_err > (s.place_xy_descending if descending else s.place_xy) or yaw_err > s.place_yaw:
             if tool[2] < lift_z - s.descent_depth and xy_err > s.off_target_xy:
-                return np.array([tool[0], tool[1], lift_z]), place_yaw, True, fast
-            return np.array([place[0], place[1], max(carry_z, place[2])]), place_yaw, True, fast
+                return _Plan(np.array([tool[0], tool[1], lift_z]), place_yaw, True, fast, Phase.LIFT)
+            return _Plan(np.array([place[0], place[1], max(carry_z, place[2])]), place_yaw, True, fast, Phase.CARRY)
         miss = slot - block
         if s.release_band[0] < -miss[2] < s.release_band[1] and math.hypot(miss[0], miss[1]) < s.release_xy:
-            return place, place_yaw, False, s.slow_step  # let go
+            return _Plan(place, place_yaw, False, s.slow_step, Phase.RELEASE)  # let go
         step = fast if tool[2] > place[2] + s.place_slow_zone else s.slow_step
-        return place, place_yaw, True, step
+        return _Plan(place, place_yaw, True, step, Phase.PLACE)
 
     def _highest_tool_z(self, tool: np.ndarray) -> float:
         """Highest top-down tool height (m) at the tool's horizontal distance from the base: the
@@ -323,18 +361,6 @@ class ScriptedExpert:
         return best
 
 
-class _DeprecatedAlias(argparse.Action):
-    """A flag's old name: still works, with a warning naming the new one."""
-
-    def __init__(self, option_strings, dest, new_flag: str, **kwargs):
-        super().__init__(option_strings, dest, **kwargs)
-        self.new_flag = new_flag
-
-    def __call__(self, parser, namespace, values, option_string=None):
-        print(f"{parser.prog}: warning: {option_string} is deprecated, use {self.new_flag}", file=sys.stderr)
-        setattr(namespace, self.dest, values)
-
-
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="python -m agents.scripted",
@@ -353,8 +379,6 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--seed", type=int, default=0, help="seed of the episode (default 0)")
     parser.add_argument("--frame-every", type=int, default=2, metavar="N",
                         help="keep every N-th step as a frame (default 2)")
-    parser.add_argument("--every", type=int, dest="frame_every", action=_DeprecatedAlias, help=argparse.SUPPRESS,
-                        metavar="N", new_flag="--frame-every")
     parser.add_argument("--fps", type=int, default=12, help="frames per second of the video (default 12)")
     parser.add_argument("--size", type=int, default=320, help="frame width and height in pixels (default 320)")
     parser.add_argument("--final-frame", metavar="PATH", help="also save the last frame as a PNG")
@@ -394,15 +418,17 @@ def main(argv: list[str] | None = None) -> int:
         env = make_video_env(env_kwargs, size=args.size)
     except (TypeError, ValueError) as exc:  # unknown or out-of-range environment arguments
         parser.error(f"environment arguments {env_kwargs}: {exc}")
+    expert = ScriptedExpert.for_env(env)
     try:
-        recorded = record_video(ScriptedExpert.for_env(env), env, args.output, args.seed, fps=args.fps,
+        recorded = record_video(expert, env, args.output, args.seed, fps=args.fps,
                                 frame_every=args.frame_every, final_frame=args.final_frame)
     finally:
         env.close()
     episode = recorded.episode
+    stalled = "" if episode.success or episode.collapsed else f" (last phase: {expert.phase.value})"
     print(f"placed {episode.blocks_placed}/{episode.blocks_to_place} blocks in {episode.steps} steps, "
           f"{episode.sim_time:.1f} s simulated, {episode.wall_time:.1f} s wall; success {episode.success}, "
-          f"collapsed {episode.collapsed}")
+          f"collapsed {episode.collapsed}{stalled}")
     print(f"wrote {args.output} ({recorded.frames} frames)" + (f" and {args.final_frame}" if args.final_frame else ""))
     return 0
 

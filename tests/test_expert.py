@@ -383,12 +383,11 @@ def test_cli_records_the_expert(tmp_path, capsys):
 
 def test_cli_aliases_set_the_env_kwargs(tmp_path, capsys):
     gif = tmp_path / "e.gif"
-    # --video and --every are the old names; --blocks/--start-layers/--action-mode set env kwargs.
+    # --video is --output's other name; --blocks/--start-layers/--action-mode set env kwargs.
     code = main(["--video", str(gif), "--blocks", "1", "--start-layers", "17", "--action-mode", "joint",
-                 "--every", "50", "--size", "16"])
+                 "--frame-every", "50", "--size", "16"])
     assert code == 0 and gif.exists()
     captured = capsys.readouterr()
-    assert "--every is deprecated, use --frame-every" in captured.err
     assert "placed 1/1 blocks" in captured.out
     # ceil(steps / 50) frames plus the last one: far fewer than the default stride's
     steps = int(captured.out.split(" steps")[0].rsplit(" ", 1)[1])
@@ -410,3 +409,37 @@ def test_cli_bad_arguments_exit_with_usage_errors(tmp_path, capsys, argv, messag
     assert exit_info.value.code == 2
     assert re.search(message, capsys.readouterr().err)
     assert not (tmp_path / "e.gif").exists()
+
+
+def test_the_every_alias_is_gone(capsys):
+    with pytest.raises(SystemExit) as exit_bad:
+        main(["--every", "5"])
+    assert exit_bad.value.code == 2 and "--every" in capsys.readouterr().err
+
+
+def test_the_expert_names_its_phase():
+    from agents.scripted import Phase
+
+    env = gym.make(ENV_ID, start_layers=0)
+    try:
+        expert = ScriptedExpert.for_env(env)
+        assert expert.phase is None
+        obs, _ = env.reset(seed=0)
+        seen = []
+        for _ in range(200):
+            action, _ = expert.predict(obs)
+            if not seen or seen[-1] != expert.phase:
+                seen.append(expert.phase)
+            obs, _, terminated, truncated, _ = env.step(action)
+            if terminated or truncated:
+                break
+        assert terminated
+        # A clean pick and place goes through these phases in this order.
+        order = [Phase.APPROACH, Phase.PICK, Phase.LIFT, Phase.CARRY, Phase.PLACE, Phase.RELEASE]
+        assert [p for p in seen if p in order][:1] == [Phase.APPROACH]
+        assert all(p in seen for p in order), seen
+        batch = {k: np.stack([v, v]) for k, v in obs.items()}
+        expert.predict(batch)
+        assert len(expert.phases) == 2
+    finally:
+        env.close()
