@@ -15,6 +15,7 @@ import jenga_gym  # noqa: F401  (registers the environment)
 from agents.cli import check_int_setting, settings_from_yaml
 from agents.rollout import episode_options, run_episode
 from agents.runs import (
+    BEST_MODEL,
     model_file,
     read_block_outcomes,
     read_evaluations,
@@ -159,7 +160,7 @@ class SuccessEval(BaseCallback):
         print(line, flush=True)
         if score >= self.best:  # ties go to the later, longer-trained model
             self.best = score
-            save_model(self.model, self.run / "best_model.zip", with_buffer=False)
+            save_model(self.model, self.run / BEST_MODEL, with_buffer=False)
         return score
 
     def evaluate_at(self, model) -> float:

@@ -1,33 +1,24 @@
-"""Helpers shared by the commands: command-line parsing, atomic file writes, and stopping on a signal."""
+"""Helpers shared by the commands: command-line parsing, YAML settings, and stopping on a signal."""
 
 from __future__ import annotations
 
 import argparse
 import dataclasses
-import os
 import signal
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from contextlib import contextmanager
-from pathlib import Path
 
 import yaml
 
-__all__ = ["parse_env_kwargs", "EnvKwargsAction", "atomic_write", "signals_interrupt", "check_int_setting",
-           "settings_from_yaml"]
+from jenga_gym.validation import is_int_in
 
-
-def atomic_write(path: Path, write: Callable[[Path], object]) -> None:
-    """Call ``write`` on a temporary file in the same folder, then rename it over ``path``: a
-    reader never sees a half-written file, and an interrupted write leaves the old one."""
-    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp{path.suffix}")
-    write(tmp)
-    os.replace(tmp, path)
+__all__ = ["parse_env_kwargs", "EnvKwargsAction", "signals_interrupt", "check_int_setting", "settings_from_yaml"]
 
 
 def check_int_setting(entry: str, name: str, value, low: int, high: int) -> None:
     """Raise ``ValueError`` unless ``value`` of the YAML setting ``entry.name`` is an int (not a bool) in
     [``low``, ``high``], naming it and the range."""
-    if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
+    if not is_int_in(value, low, high):
         raise ValueError(f"{entry}.{name} must be an int in [{low}, {high}], got {value!r}")
 
 

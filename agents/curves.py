@@ -6,11 +6,11 @@
 reference line.
 
 * ``LABEL=RUN_DIR``, one run: its curve, each evaluation with its 95% Wilson interval as a band
-  (:func:`jenga_gym.stats.wilson_interval`, the interval of the evaluation tables too).
+  (:func:`agents.stats.wilson_interval`, the interval of the evaluation tables too).
 * ``LABEL=RUN1,RUN2,RUN3`` or ``LABEL='logs/sweep/sac/JengaTower-v0_*'`` (a glob, quoted so the shell leaves
   it alone; a sweep's set-aside ``*.abandoned-N`` folders are skipped), several seeds of one method: each
   seed's curve thin, their mean bold with a 95% stratified-bootstrap interval of that mean over the seeds as
-  the band (:func:`jenga_gym.stats.seed_curve_band`, the band of the sweep summary).
+  the band (:func:`agents.stats.seed_curve_band`, the band of the sweep summary).
 """
 
 from __future__ import annotations
@@ -22,10 +22,10 @@ from pathlib import Path
 
 import numpy as np
 
-from agents.cli import atomic_write
-from agents.runs import read_evaluations
+from agents.io import atomic_write
+from agents.runs import EVALUATIONS, evaluations_file, read_evaluations
+from agents.stats import DEFAULT_REPS, seed_curve_band
 from jenga_gym.extras import exits_on_missing_extra
-from jenga_gym.stats import DEFAULT_REPS, seed_curve_band
 
 __all__ = ["load_curve", "expand_runs", "curves_figure", "main"]
 
@@ -35,9 +35,9 @@ _GLOB_CHARS = set("*?[")
 def load_curve(run: str | Path) -> tuple[np.ndarray, np.ndarray]:
     """(timesteps (n,), successes (n, episodes)) of a run folder (or its ``evaluations.npz``)."""
     path = Path(run)
-    path = path / "evaluations.npz" if path.is_dir() else path
+    path = evaluations_file(path) if path.is_dir() else path
     if not path.is_file():
-        raise FileNotFoundError(f"no evaluations.npz at {str(run)!r}: give a run folder of train.py")
+        raise FileNotFoundError(f"no {EVALUATIONS} at {str(run)!r}: give a run folder of train.py")
     steps, successes = read_evaluations(path.parent)
     return np.asarray(steps), np.asarray(successes)
 
@@ -74,7 +74,7 @@ def curves_figure(groups: dict[str, list[tuple[np.ndarray, np.ndarray]]], expert
     :param seed: of the bootstrap
     :return: the figure (each multi-seed band's ``gid`` is ``band:<label>``)
     """
-    from jenga_gym.plots import plot_learning_curve  # matplotlib: after the arguments are checked
+    from agents.plots import plot_learning_curve  # matplotlib: after the arguments are checked
 
     singles = {label: runs[0] for label, runs in groups.items() if len(runs) == 1}
     fig = plot_learning_curve(singles, expert_rate, title)

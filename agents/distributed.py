@@ -53,9 +53,10 @@ from typing import Any, TypeVar
 from tqdm import tqdm
 
 from jenga_gym.extras import require
+from jenga_gym.validation import is_int_in
 
 __all__ = ["LOCAL", "AUTO", "RayConnectionError", "TaskError", "check_ray_address", "parse_ray_address",
-           "add_ray_argument", "ray_runtime", "ray_map"]
+           "add_ray_argument", "ray_runtime", "ray_map", "WorkerCache"]
 
 LOCAL = "local"
 AUTO = "auto"
@@ -261,6 +262,34 @@ def ray_runtime(address: str, connect_timeout: float = DEFAULT_CONNECT_TIMEOUT) 
 
 
 # -- the tasks -------------------------------------------------------------------------------------
+class WorkerCache:
+    """What a worker process (a Ray worker or a pool process) keeps from one task to the next: an
+    environment and what goes with it (a policy, an expert), made again only when the task's key changes.
+
+    The entries are a dict; its ``"env"``, if any, is closed when the entries are made anew or cleared.
+    """
+
+    def __init__(self) -> None:
+        self._key: Any = None
+        self.entries: dict[str, Any] = {}
+
+    def get(self, key: Any, make: Callable[[], dict[str, Any]]) -> dict[str, Any]:
+        """The entries for ``key``: the kept ones when the last call had the same key, else ``make()``'s."""
+        if not self.entries or self._key != key:
+            self.clear()
+            self.entries = make()
+            self._key = key
+        return self.entries
+
+    def clear(self) -> None:
+        """Close the kept environment and forget everything."""
+        env = self.entries.pop("env", None)
+        if env is not None:
+            env.close()
+        self.entries = {}
+        self._key = None
+
+
 def _run_in_worker(fn: Callable[[T], R], item: T) -> R:
     """``fn(item)`` in a Ray worker, on one thread: the task holds one CPU. OpenMP/BLAS read their thread count
     when loaded, so it is set before ``fn`` imports torch; a worker that imported torch for an earlier task
@@ -315,7 +344,7 @@ def ray_map(fn: Callable[[T], R], items: Iterable[T], address: str | None = None
     bad = next((n for n in cpus if not n > 0), None)
     if bad is not None:
         raise ValueError(f"num_cpus must be > 0, got {bad!r}")
-    if isinstance(max_retries, bool) or not isinstance(max_retries, int) or max_retries < 0:
+    if not is_int_in(max_retries, 0):
         raise ValueError(f"max_retries must be an int >= 0, got {max_retries!r}")
     results: list = [None] * len(items)
     errors: dict[int, BaseException] = {}

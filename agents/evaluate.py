@@ -30,20 +30,21 @@ from rich.console import Console
 from rich.table import Table
 from tqdm import tqdm
 
-from agents.cli import EnvKwargsAction, atomic_write
-from agents.distributed import RayConnectionError, TaskError, add_ray_argument, ray_map
+from agents.cli import EnvKwargsAction
+from agents.distributed import RayConnectionError, TaskError, WorkerCache, add_ray_argument, ray_map
+from agents.io import atomic_write
 from agents.policies import ALGOS, RandomPolicy, load_policy
 from agents.rollout import EpisodeResult, episode_options, run_episode
+from agents.stats import wilson_interval
 from agents.video import make_video_env, record_video
 from jenga_gym import ENV_ID
 from jenga_gym.extras import exits_on_missing_extra
-from jenga_gym.stats import wilson_interval
 
 __all__ = ["EpisodeResult", "run_episode", "evaluate", "summarize", "write_outputs", "wilson_interval", "main"]
 
 
 # -- workers (one environment and policy per process, reused across its episodes) -------------
-_WORKER: dict = {}
+_WORKER = WorkerCache()
 
 
 def _policy_source(spec: str) -> str:
@@ -57,13 +58,13 @@ def _worker_episode(task: tuple) -> EpisodeResult:
     the previous episode in this process are reused when they are the same."""
     spec, source, algo, env_id, env_kwargs, seed, index = task
     key = (source, algo, env_id, json.dumps(env_kwargs, sort_keys=True))
-    if _WORKER.get("key") != key:
-        if "env" in _WORKER:
-            _WORKER["env"].close()
-        _WORKER.clear()
+
+    def make() -> dict:
         env = gym.make(env_id, **env_kwargs)
-        _WORKER.update(key=key, env=env, policy=load_policy(source, env, algo, seed=seed))
-    env, policy = _WORKER["env"], _WORKER["policy"]
+        return {"env": env, "policy": load_policy(source, env, algo, seed=seed)}
+
+    kept = _WORKER.get(key, make)
+    env, policy = kept["env"], kept["policy"]
     if isinstance(policy, RandomPolicy):
         policy.seed(seed)
     return run_episode(policy, env, seed, episode_options(env, env_kwargs, index), name=spec)
@@ -107,7 +108,6 @@ def evaluate(policies: list[str], env_kwargs: dict | None = None, episodes: int 
             r = _worker_episode(task)
             results[r.policy].append(r)
             bar.update(1)
-        _WORKER.pop("env").close()
         _WORKER.clear()
     else:
         with ProcessPoolExecutor(max_workers=n_envs, mp_context=get_context("spawn")) as pool:

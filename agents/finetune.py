@@ -21,6 +21,7 @@ import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
 from agents.cloning import BehaviourCloning
+from jenga_gym.validation import is_int_in
 
 __all__ = ["DemoAnchor"]
 
@@ -40,7 +41,7 @@ class DemoAnchor(BaseCallback):
                  seed: int = 0):
         super().__init__()
         for name, value in (("hold_steps", hold_steps), ("bc_steps", bc_steps), ("batch_size", batch_size)):
-            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < (name == "batch_size"):
+            if not is_int_in(value, int(name == "batch_size")):
                 raise ValueError(f"{name} must be an int >= {int(name == 'batch_size')}, got {value!r}")
         self.cloning = cloning
         self.hold_steps, self.bc_steps, self.batch_size = int(hold_steps), int(bc_steps), int(batch_size)

@@ -12,7 +12,7 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 
-from agents.cli import atomic_write
+from agents.io import atomic_write
 from agents.scripted import ScriptedExpert
 from jenga_gym.extras import exits_on_missing_extra, require
 

@@ -51,12 +51,13 @@ import numpy as np
 from tqdm import tqdm
 
 import jenga_gym  # noqa: F401  (registers the environment)
-from agents.distributed import check_ray_address, ray_map, ray_runtime
+from agents.distributed import WorkerCache, check_ray_address, ray_map, ray_runtime
 from agents.policies import load_policy
 from agents.rollout import episode_options, run_episode
 from agents.scripted import ScriptedExpert
 from jenga_gym import ENV_ID
 from jenga_gym.extras import require
+from jenga_gym.validation import is_int_in
 
 __all__ = ["DEFAULT_OUTPUT", "DEMO_SETTINGS", "LearnerActs", "NoisyPolicy", "Recording", "demo_settings",
            "record_demos"]
@@ -150,8 +151,7 @@ class LearnerActs:
     """
 
     def __init__(self, learner, expert, takeover_after: int = 0):
-        if isinstance(takeover_after, bool) or not isinstance(takeover_after, (int, np.integer)) \
-                or takeover_after < 0:
+        if not is_int_in(takeover_after, 0):
             raise ValueError(f"takeover_after must be an int >= 0 (0: never), got {takeover_after!r}")
         self.learner, self.expert, self.takeover_after = learner, expert, int(takeover_after)
         self.label: np.ndarray | None = None
@@ -243,13 +243,13 @@ class _Recorder(gym.Wrapper):
         )
 
 
-def _attempt(env: _Recorder, acting, noisy: NoisyPolicy | LearnerActs | None, env_kwargs: dict, seed: int,
-             index: int):
+def _attempt(env: _Recorder, acting, labeller: NoisyPolicy | LearnerActs | None, env_kwargs: dict,
+             seed: int, index: int):
     """Attempt ``index`` of a recording: seed ``seed + index``, the evaluation's reset options of episode
     ``index``, a fresh noise stream. :return: (its :class:`agents.rollout.EpisodeResult`, its reset options)"""
     options = episode_options(env, env_kwargs, index)
-    if noisy is not None:
-        noisy.seed(seed + index)
+    if labeller is not None:
+        labeller.seed(seed + index)
     return run_episode(acting, env, seed + index, options), options
 
 
@@ -268,7 +268,7 @@ class _AttemptSpec:
     takeover_after: int = 0
 
 
-_WORKER: dict = {}  # a Ray worker's environment and expert, reused across its attempts
+_WORKER = WorkerCache()  # a Ray worker's environment and expert, reused across its attempts
 
 
 def _record_attempt(task: tuple[_AttemptSpec, int]) -> tuple[bool, Any]:
@@ -277,20 +277,20 @@ def _record_attempt(task: tuple[_AttemptSpec, int]) -> tuple[bool, Any]:
 
     spec, index = task
     key = (spec.env_id, json.dumps(spec.env_kwargs, sort_keys=True, default=repr))
-    if _WORKER.get("key") != key:
-        if "env" in _WORKER:
-            _WORKER["env"].close()
-        _WORKER.clear()
+
+    def make() -> dict:
         base = gym.make(spec.env_id, **spec.env_kwargs)
-        _WORKER.update(key=key, env=_Recorder(base), expert=ScriptedExpert.for_env(base))
-    env = _WORKER["env"]
-    if spec.learner is not None and _WORKER.get("learner_file") != spec.learner:
-        _WORKER.update(learner_file=spec.learner, learner=load_policy(spec.learner, env.env))
-    policy = spec.policy if spec.policy is not None else _WORKER["expert"]
-    noisy = _labeller(policy, spec.noise, spec.suction_flip, _WORKER.get("learner") if spec.learner else None,
+        return {"env": _Recorder(base), "expert": ScriptedExpert.for_env(base)}
+
+    kept = _WORKER.get(key, make)
+    env = kept["env"]
+    if spec.learner is not None and kept.get("learner_file") != spec.learner:
+        kept.update(learner_file=spec.learner, learner=load_policy(spec.learner, env.env))
+    policy = spec.policy if spec.policy is not None else kept["expert"]
+    labeller = _labeller(policy, spec.noise, spec.suction_flip, kept.get("learner") if spec.learner else None,
                       spec.takeover_after)
-    env.labels = noisy
-    result, options = _attempt(env, noisy or policy, noisy, spec.env_kwargs, spec.seed, index)
+    env.labels = labeller
+    result, options = _attempt(env, labeller or policy, labeller, spec.env_kwargs, spec.seed, index)
     keep = result.success or not spec.only_success
     return bool(result.success), env.buffer(None, result.seed, options) if keep else None
 
@@ -315,6 +315,30 @@ def _record_on_ray(spec: _AttemptSpec, n_episodes: int, attempts_cap: int, addre
                 if buffer is not None:
                     buffers.append(replace(buffer, id=len(buffers)))
                     seeds.append(spec.seed + index)
+    return buffers, seeds, attempts, successes
+
+
+def _record_serially(env: _Recorder, policy, labels, env_kwargs: dict, seed: int, only_success: bool,
+                     n_episodes: int, attempts_cap: int, progress: bool):
+    """The attempts one after another in this process, until ``n_episodes`` are kept or ``attempts_cap`` tried.
+
+    :param policy: what acts; ``labels`` (or None) what labels each step (:func:`_labeller`)
+    :return: (buffers, seeds, attempts, successes), as :func:`_record_on_ray` gives them
+    """
+    buffers, seeds, attempts, successes = [], [], 0, 0
+    bar = tqdm(total=n_episodes, desc="demos", unit="ep", disable=not progress, file=sys.stderr)
+    try:
+        while len(buffers) < n_episodes and attempts < attempts_cap:
+            result, options = _attempt(env, policy, labels, env_kwargs, seed, attempts)
+            attempts += 1
+            successes += result.success
+            if result.success or not only_success:
+                buffers.append(env.buffer(len(buffers), result.seed, options))
+                seeds.append(result.seed)
+            bar.set_postfix(attempts=attempts, success=f"{successes / attempts:.0%}", refresh=False)
+            bar.update(len(buffers) - bar.n)
+    finally:
+        bar.close()
     return buffers, seeds, attempts, successes
 
 
@@ -359,7 +383,7 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
     :raise ValueError: a bad setting, e.g. ``dataset_id`` not a Minari dataset id (before anything runs)
     :raise agents.distributed.TaskError: with ``ray_address``, an attempt raised (nothing is written)
     """
-    if isinstance(n_episodes, bool) or not isinstance(n_episodes, (int, np.integer)) or n_episodes < 1:
+    if not is_int_in(n_episodes, 1):
         raise ValueError(f"n_episodes must be an int >= 1, got {n_episodes!r}")
     env_kwargs = dict(env_kwargs or {})
     if action_mode is not None:
@@ -384,12 +408,12 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
     base = gym.make(env_id, **env_kwargs)
     policy = policy if policy is not None else ScriptedExpert.for_env(base)
     try:
-        noisy = _labeller(policy, noise, suction_flip, None if learner is None else load_policy(learner, base),
+        labeller = _labeller(policy, noise, suction_flip, None if learner is None else load_policy(learner, base),
                           takeover_after)
     except (ValueError, FileNotFoundError):
         base.close()
         raise
-    env = _Recorder(base, noisy)
+    env = _Recorder(base, labeller)
     try:
         if ray_address is not None:
             spec = _AttemptSpec(env_id=env_id, env_kwargs=env_kwargs, seed=seed, only_success=only_success,
@@ -398,20 +422,8 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
             buffers, seeds, attempts, successes = _record_on_ray(spec, n_episodes, attempts_cap, ray_address,
                                                                  progress)
         else:
-            buffers, seeds, attempts, successes = [], [], 0, 0
-            bar = tqdm(total=n_episodes, desc="demos", unit="ep", disable=not progress, file=sys.stderr)
-            try:
-                while len(buffers) < n_episodes and attempts < attempts_cap:
-                    result, options = _attempt(env, noisy or policy, noisy, env_kwargs, seed, attempts)
-                    attempts += 1
-                    successes += result.success
-                    if result.success or not only_success:
-                        buffers.append(env.buffer(len(buffers), result.seed, options))
-                        seeds.append(result.seed)
-                    bar.set_postfix(attempts=attempts, success=f"{successes / attempts:.0%}", refresh=False)
-                    bar.update(len(buffers) - bar.n)
-            finally:
-                bar.close()
+            buffers, seeds, attempts, successes = _record_serially(env, labeller or policy, labeller, env_kwargs, seed,
+                                                                   only_success, n_episodes, attempts_cap, progress)
     except BaseException:
         env.close()
         raise
@@ -425,7 +437,7 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
         if learner is not None:
             name += f" labelling the states of {learner} (DAgger"
             name += f", taking over after {takeover_after} steps without a placement)" if takeover_after else ")"
-        elif noisy is not None:
+        elif labeller is not None:
             name += f" with DART noise {noise} (suction flip {suction_flip})"
         description = (f"{env_id} demonstrations by {name}: {len(buffers)} "
                        f"{'successful ' if only_success else ''}episodes of {attempts} attempted "

@@ -16,7 +16,7 @@
 ``tb/``                                 TensorBoard logs
 ======================================  =========================================================
 
-A reader never sees a half-written file (:func:`agents.cli.atomic_write`).
+A reader never sees a half-written file (:func:`agents.io.atomic_write`).
 """
 
 from __future__ import annotations
@@ -29,14 +29,24 @@ from typing import Any
 import numpy as np
 import yaml
 
-from agents.cli import atomic_write
+from agents.io import atomic_write
 
-__all__ = ["CONFIG", "EVALUATIONS", "next_run_folder", "model_file", "save_model", "write_yaml", "write_progress",
-           "evaluations_file", "read_evaluations", "read_block_outcomes", "write_evaluations", "portable_command"]
+__all__ = ["CONFIG", "EVALUATIONS", "PROGRESS", "TIMING", "DEMOS_TIMING", "BEST_MODEL", "LEARNING_CURVE", "COMPARISON",
+           "TENSORBOARD", "SWEEP_TIMING", "run_folder", "read_yaml", "steps_done", "next_run_folder", "model_file",
+           "save_model", "write_yaml", "write_progress", "evaluations_file", "read_evaluations", "read_block_outcomes",
+           "write_evaluations", "portable_command"]
 
+# The names in a run folder (the module docstring's table).
 CONFIG = "config.yml"
 EVALUATIONS = "evaluations.npz"
 PROGRESS = "progress.yml"
+TIMING = "timing.yml"
+DEMOS_TIMING = "demos_timing.yml"
+BEST_MODEL = "best_model.zip"
+LEARNING_CURVE = "learning_curve.png"
+COMPARISON = "comparison"
+TENSORBOARD = "tb"
+SWEEP_TIMING = "sweep_timing.yml"  # the wall time of every session agents.sweep ran
 
 
 def portable_command(argv: Sequence[str], root: str | Path | None = None) -> str:
@@ -57,6 +67,11 @@ def portable_command(argv: Sequence[str], root: str | Path | None = None) -> str
     return " ".join(portable(str(token)) for token in argv)
 
 
+def run_folder(log_folder: str | Path, algo: str, env_id: str, run_id: int) -> Path:
+    """``<log_folder>/<algo>/<env_id>_<run_id>`` (not made)."""
+    return Path(log_folder) / algo / f"{env_id}_{run_id}"
+
+
 def next_run_folder(log_folder: str | Path, algo: str, env_id: str, run_id: int | None = None) -> Path:
     """``<log_folder>/<algo>/<env_id>_<n>``, made, with n one more than the last run's, or ``run_id``
     (as rl-zoo's experiment id; a sweep gives each seed its own). A folder of that id that already
@@ -65,7 +80,7 @@ def next_run_folder(log_folder: str | Path, algo: str, env_id: str, run_id: int 
     base = Path(log_folder) / algo
     base.mkdir(parents=True, exist_ok=True)
     if run_id is not None:
-        folder = base / f"{env_id}_{run_id}"
+        folder = run_folder(log_folder, algo, env_id, run_id)
         if (folder / CONFIG).exists():
             raise FileExistsError(f"run {str(folder)!r} exists already: continue it with --resume {folder}")
         folder.mkdir(exist_ok=True)
@@ -91,6 +106,23 @@ def save_model(model, path: Path, with_buffer: bool = True) -> None:
     atomic_write(path, lambda tmp: model.save(tmp))
     if with_buffer and getattr(model, "replay_buffer", None) is not None:
         atomic_write(replay_buffer_file(path), lambda tmp: model.save_replay_buffer(tmp))
+
+
+def read_yaml(path: Path) -> dict:
+    """A run file's YAML mapping; an empty one when the file is missing or unreadable (a run still starting)."""
+    try:
+        return yaml.safe_load(path.read_text()) or {}
+    except (OSError, yaml.YAMLError):
+        return {}
+
+
+def steps_done(run: Path) -> int:
+    """Steps of the run's last saved model (``progress.yml``, else ``timing.yml``), 0 if none."""
+    for name in (PROGRESS, TIMING):
+        steps = read_yaml(run / name).get("num_timesteps")
+        if steps is not None:
+            return int(steps)
+    return 0
 
 
 def write_yaml(path: Path, data: dict[str, Any], sort_keys: bool = True) -> None:

@@ -35,12 +35,18 @@ import numpy as np
 import yaml
 
 import jenga_gym  # noqa: F401  (registers JengaTower-v0, in subprocess workers too)
-from agents.cli import EnvKwargsAction, atomic_write, signals_interrupt
+from agents.cli import EnvKwargsAction, signals_interrupt
 from agents.distributed import add_ray_argument
+from agents.io import atomic_write
 from agents.policies import ALGOS, algo_class
 from agents.runs import (
+    COMPARISON,
     CONFIG,
+    DEMOS_TIMING,
     EVALUATIONS,
+    LEARNING_CURVE,
+    TENSORBOARD,
+    TIMING,
     model_file,
     next_run_folder,
     portable_command,
@@ -53,6 +59,7 @@ from agents.runs import (
 )
 from jenga_gym import ENV_ID
 from jenga_gym.extras import exits_on_missing_extra, require
+from jenga_gym.validation import is_int_in
 
 if TYPE_CHECKING:
     from importlib.resources.abc import Traversable
@@ -170,10 +177,9 @@ class TrainConfig:
         for name, least in (("n_timesteps", 0), ("n_envs", 1), ("pretrain_epochs", 0), ("eval_episodes", 0),
                             ("eval_freq", 0), ("save_freq", 0), ("final_eval_episodes", 0)):
             value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int) or value < least:
+            if not is_int_in(value, least):
                 raise ValueError(f"{name} must be an int >= {least}, got {value!r}")
-        if self.run_id is not None and (isinstance(self.run_id, bool) or not isinstance(self.run_id, int)
-                                        or self.run_id < 1):
+        if self.run_id is not None and not is_int_in(self.run_id, 1):
             raise ValueError(f"run_id must be an int >= 1, got {self.run_id!r}")
         self.chain_eval  # noqa: B018  (a bad chain_eval entry is refused before a run folder is made)
         if self.dagger.rounds and not (self.demos and self.pretrain_epochs > 0 and self.algo in OFF_POLICY):
@@ -311,9 +317,9 @@ def _import_object(dotted: str):
         raise ValueError(f"cannot import {dotted!r}: give it as package.module.Name") from None
 
 
-def _make_registered(env_id: str, **env_kwargs):
-    """``gym.make`` after registering JengaTower-v0 (importing :mod:`jenga_gym` at the top does;
-    subprocess workers import this module)."""
+def _make_in_subprocess(env_id: str, **env_kwargs):
+    """``gym.make`` by a name of this module, which a ``SubprocVecEnv`` worker unpickles by importing the
+    module: that import (of :mod:`jenga_gym`) registers JengaTower-v0 in the worker."""
     return gym.make(env_id, **env_kwargs)
 
 
@@ -322,7 +328,7 @@ def make_env(env_id: str, env_kwargs: dict, n_envs: int, seed: int):
     from stable_baselines3.common.env_util import make_vec_env  # SB3: only when a run starts
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
-    return make_vec_env(partial(_make_registered, env_id), n_envs=n_envs, seed=seed, env_kwargs=env_kwargs,
+    return make_vec_env(partial(_make_in_subprocess, env_id), n_envs=n_envs, seed=seed, env_kwargs=env_kwargs,
                         vec_env_cls=SubprocVecEnv if n_envs > 1 else DummyVecEnv)
 
 
@@ -423,13 +429,13 @@ class Experiment:
         hp = algo_kwargs(self.config.hyperparams, self.env.action_space.shape[0])
         policy = hp.pop("policy", "MultiInputPolicy")
         return algo_class(self.config.algo)(policy, self.env, seed=self.config.seed, device="cpu", verbose=0,
-                                            tensorboard_log=str(self.run_folder / "tb"), **hp)
+                                            tensorboard_log=str(self.run_folder / TENSORBOARD), **hp)
 
     def _resumed_model(self):
         if not self.model_path.exists():
             raise FileNotFoundError(f"--resume: no model {str(self.model_path)!r} to continue")
         model = algo_class(self.config.algo).load(str(self.model_path), env=self.env, device="cpu",
-                                                  tensorboard_log=str(self.run_folder / "tb"))
+                                                  tensorboard_log=str(self.run_folder / TENSORBOARD))
         buffer = replay_buffer_file(self.model_path)
         if buffer.exists() and self.config.algo in OFF_POLICY:
             model.load_replay_buffer(str(buffer))
@@ -454,7 +460,7 @@ class Experiment:
             self._pool = list(demos)
         callbacks = [self._anchor(data)] if config.anchored else []
         if not config.resume:
-            write_yaml(self.run_folder / "demos_timing.yml",
+            write_yaml(self.run_folder / DEMOS_TIMING,
                        {"wall_seconds": round(time.perf_counter() - start, 1),
                         "what": "recording (if the dataset was missing), replay-buffer seeding and cloning"})
         return callbacks
@@ -502,7 +508,7 @@ class Experiment:
     def _learn(self, remaining: int) -> None:
         if remaining > 0:
             self.model.learn(remaining, callback=self.callbacks, reset_num_timesteps=self.config.resume is None,
-                             progress_bar=self.config.progress, tb_log_name="tb")
+                             progress_bar=self.config.progress, tb_log_name=TENSORBOARD)
         else:
             self._ensure_logger()
 
@@ -511,7 +517,7 @@ class Experiment:
         if not hasattr(self.model, "_logger"):
             from stable_baselines3.common.logger import configure
 
-            self.model.set_logger(configure(str(self.run_folder / "tb" / "tb_1"), ["tensorboard"]))
+            self.model.set_logger(configure(str(self.run_folder / TENSORBOARD / f"{TENSORBOARD}_1"), ["tensorboard"]))
 
     def _dagger(self) -> None:
         """The YAML's DAgger rounds not yet done (:mod:`agents.dagger`): the clone is evaluated first, then the
@@ -542,7 +548,7 @@ class Experiment:
         write_progress(self.run_folder, model.num_timesteps)
         wall = time.perf_counter() - self._learn_start
         steps = max(model.num_timesteps - self._start_steps, 0)
-        write_yaml(self.run_folder / "timing.yml",
+        write_yaml(self.run_folder / TIMING,
                    {"num_timesteps": int(model.num_timesteps), "wall_seconds_this_session": round(wall, 1),
                     "steps_per_second": round(steps / max(wall, 1e-9), 1)})
         print(f"saved {self.model_path} ({model.num_timesteps} steps, {wall:.0f} s)", flush=True)
@@ -570,7 +576,7 @@ class Experiment:
             self.evaluator = None
 
     def _learning_curve(self) -> None:
-        from jenga_gym.plots import plot_learning_curve  # matplotlib: only once a run has a curve
+        from agents.plots import plot_learning_curve  # matplotlib: only once a run has a curve
 
         name = self.run_folder.parent.name.upper()
         curves = {f"{name}, single block": read_evaluations(self.run_folder)}
@@ -581,7 +587,7 @@ class Experiment:
         title = f"{self.config.env_id}, periodic evaluation" if len(curves) > 1 else None
         fig = plot_learning_curve({k: (np.asarray(t), np.asarray(s)) for k, (t, s) in curves.items()},
                                   **({"title": title} if title else {}))
-        atomic_write(self.run_folder / "learning_curve.png", lambda tmp: fig.savefig(tmp, dpi=100))
+        atomic_write(self.run_folder / LEARNING_CURVE, lambda tmp: fig.savefig(tmp, dpi=100))
 
     def compare(self) -> None:
         """The closing comparison of the saved model with the scripted expert, into ``comparison/``."""
@@ -594,7 +600,7 @@ class Experiment:
                            env_id=config.env_id, progress=config.progress)
         summary = summarize(results)
         print_table(summary, title=f"{config.algo.upper()} vs scripted, {episodes} episodes")
-        write_outputs(summary, results, self.run_folder / "comparison",
+        write_outputs(summary, results, self.run_folder / COMPARISON,
                       {"env": config.env_id, "env_kwargs": config.env_kwargs, "episodes": episodes,
                        "seed": config.eval_seed})
 

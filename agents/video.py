@@ -17,6 +17,7 @@ import gymnasium as gym
 from agents.rollout import EpisodeResult, run_episode
 from jenga_gym import ENV_ID
 from jenga_gym.extras import require
+from jenga_gym.validation import is_int_in
 
 __all__ = ["VIDEO_SUFFIXES", "RecordedEpisode", "check_video_path", "make_video_env", "record_video"]
 
@@ -50,7 +51,7 @@ def make_video_env(env_kwargs: dict | None = None, size: int = 320, env_id: str 
 
     :raises ValueError: bad environment arguments (the environment's own message)
     """
-    if isinstance(size, bool) or not (isinstance(size, int) and 16 <= size <= 4096):
+    if not is_int_in(size, 16, 4096):
         raise ValueError(f"video size must be an int in [16, 4096] pixels, got {size!r}")
     kwargs = dict(env_kwargs or {}, render_mode="rgb_array", render_size=(size, size))
     return gym.make(env_id, **kwargs)

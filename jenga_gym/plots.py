@@ -6,9 +6,9 @@
 * :func:`plot_arm_3d` / :func:`plot_vertex_arms` - the arm drawn from its DH frames
   (``robot_3dplot.m``, the report's figures 13-20);
 * :func:`save_figures` - every figure as PNG into a folder (used by ``python -m jenga_gym.report
-  --plots DIR``);
-* :func:`plot_learning_curve` - evaluation success rate against training steps with Wilson
-  bands (used by ``python -m agents.curves``).
+  --plots DIR``).
+
+(The learning curves of training runs are ``agents.plots``.)
 
 Figures are built on :class:`matplotlib.figure.Figure` directly and rendered by the Agg
 backend, so nothing needs a screen and pyplot's global state is never touched.
@@ -32,7 +32,6 @@ from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 from PIL import Image
 
 from jenga_gym.kinematics import ArmSpec, chain_frames, forward_kinematics, inverse_kinematics
-from jenga_gym.stats import wilson_interval
 from jenga_gym.tower import TowerLayout
 
 __all__ = [
@@ -43,7 +42,6 @@ __all__ = [
     "arm_view_limits",
     "tower_vertices",
     "save_figures",
-    "plot_learning_curve",
 ]
 
 _FULL_COLOR = "0.78"  # light grey: every reachable tool position
@@ -455,33 +453,3 @@ def _save_png(fig: Figure, path: Path, dpi: int) -> None:
     buffer.seek(0)
     with Image.open(buffer) as image:
         image.convert("RGB").quantize(colors=256, method=Image.Quantize.FASTOCTREE).save(path, optimize=True)
-
-
-def plot_learning_curve(curves: dict[str, tuple[np.ndarray, np.ndarray]], expert_rate: float | None = None,
-                        title: str = "JengaTower-v0, single-block placement") -> Figure:
-    """Evaluation success rate against training steps, each point with its 95% Wilson interval
-    (:func:`jenga_gym.stats.wilson_interval`, as the evaluation tables) as a band.
-
-    :param curves: label -> (timesteps (n,), successes (n, episodes) of 0/1)
-    :param expert_rate: the scripted expert's success rate, drawn as a reference line
-    :param title: the axes' title
-    :return: the figure
-    """
-    fig = Figure(figsize=(6.4, 3.8))
-    ax = fig.add_subplot()
-    for label, (steps, successes) in curves.items():
-        successes = np.asarray(successes, dtype=float).reshape(len(steps), -1)
-        trials = successes.shape[1]
-        band = np.array([wilson_interval(int(round(k)), trials) for k in successes.sum(axis=1)]).reshape(-1, 2)
-        ax.plot(steps, successes.mean(axis=1), marker="o", ms=3, label=label)
-        ax.fill_between(steps, band[:, 0], band[:, 1], alpha=0.2)
-    if expert_rate is not None:
-        ax.axhline(expert_rate, color="k", ls="--", lw=1, label="scripted expert")
-    ax.set_xlabel("training steps")
-    ax.set_ylabel("success rate (eval episodes)")
-    ax.set_ylim(-0.02, 1.02)
-    ax.grid(alpha=0.3)
-    ax.legend(loc="center right", fontsize=8)
-    ax.set_title(title)
-    fig.tight_layout()
-    return fig

@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from jenga_gym.validation import is_int_in
+
 __all__ = ["BlockSpec", "TowerLayout"]
 
 
@@ -80,9 +82,9 @@ class TowerLayout:
     first_layer_yaw: float = 0.0
 
     def __post_init__(self) -> None:
-        if not (isinstance(self.n_layers, int) and 1 <= self.n_layers <= 100):
+        if not is_int_in(self.n_layers, 1, 100):
             raise ValueError(f"TowerLayout.n_layers must be an int in [1, 100], got {self.n_layers!r}")
-        if not (isinstance(self.blocks_per_layer, int) and 1 <= self.blocks_per_layer <= 10):
+        if not is_int_in(self.blocks_per_layer, 1, 10):
             raise ValueError(f"TowerLayout.blocks_per_layer must be an int in [1, 10], got {self.blocks_per_layer!r}")
         if not (math.isfinite(self.gap) and 0.0 <= self.gap <= 0.01):
             raise ValueError(f"TowerLayout.gap must be in [0, 0.01] m, got {self.gap!r}")
@@ -113,13 +115,13 @@ class TowerLayout:
     def slot_index(self, layer: int, index: int) -> int:
         """Build order of the slot: 0 for (0, 0) ... n_blocks - 1 for the last."""
         self._check_layer(layer)
-        if not (isinstance(index, (int, np.integer)) and 0 <= index < self.blocks_per_layer):
+        if not is_int_in(index, 0, self.blocks_per_layer - 1):
             raise ValueError(f"slot index must be an int in [0, {self.blocks_per_layer - 1}], got {index!r}")
         return int(layer) * self.blocks_per_layer + int(index)
 
     def slot_of(self, slot: int) -> tuple[int, int]:
         """(layer, index) of the slot with build order ``slot``."""
-        if not (isinstance(slot, (int, np.integer)) and 0 <= slot < self.n_blocks):
+        if not is_int_in(slot, 0, self.n_blocks - 1):
             raise ValueError(f"slot must be an int in [0, {self.n_blocks - 1}], got {slot!r}")
         return divmod(int(slot), self.blocks_per_layer)
 
@@ -159,5 +161,5 @@ class TowerLayout:
         return (self.center[0] - half, self.center[0] + half, self.center[1] - half, self.center[1] + half)
 
     def _check_layer(self, layer: int) -> None:
-        if isinstance(layer, bool) or not (isinstance(layer, (int, np.integer)) and 0 <= layer < self.n_layers):
+        if not is_int_in(layer, 0, self.n_layers - 1):
             raise ValueError(f"layer must be an int in [0, {self.n_layers - 1}], got {layer!r}")

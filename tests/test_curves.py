@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from agents.curves import curves_figure, expand_runs, load_curve, main
-from jenga_gym.stats import seed_curve_band, wilson_interval
+from agents.stats import seed_curve_band, wilson_interval
 
 STEPS = np.array([0, 500, 1000])
 REPS = 300

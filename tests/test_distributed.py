@@ -396,3 +396,27 @@ class TestOnAHeadNodeStartedHere:
             with pytest.raises(OSError):
                 socket.create_connection(("127.0.0.1", head_node.port), timeout=2).close()
             assert ray_map(abs, [-4, 5], "local:1", progress=False) == [4, 5]  # the other runtime still works
+
+
+class _Closable:
+    closed = 0
+
+    def close(self) -> None:
+        _Closable.closed += 1
+
+
+def test_worker_cache_makes_once_per_key_and_closes_the_old_env():
+    from agents.distributed import WorkerCache
+
+    cache, made = WorkerCache(), []
+
+    def make():
+        made.append(1)
+        return {"env": _Closable()}
+
+    first = cache.get("a", make)
+    assert cache.get("a", make) is first and len(made) == 1
+    cache.get("b", make)
+    assert len(made) == 2 and _Closable.closed == 1
+    cache.clear()
+    assert _Closable.closed == 2 and cache.entries == {}

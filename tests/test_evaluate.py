@@ -308,7 +308,7 @@ def _episode_in_worker(task: tuple) -> tuple[int, int, int]:
     from agents import evaluate as module
 
     result = module._worker_episode(task)
-    return os.getpid(), id(module._WORKER["env"]), result.seed
+    return os.getpid(), id(module._WORKER.entries["env"]), result.seed
 
 
 def test_a_ray_worker_keeps_its_environment_across_episodes(local_ray):

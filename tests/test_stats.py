@@ -1,4 +1,4 @@
-"""Tests of the one interval method for success rates (jenga_gym/stats.py) and of its use in the
+"""Tests of the one interval method for success rates (agents/stats.py) and of its use in the
 learning-curve figure."""
 
 from __future__ import annotations
@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from jenga_gym.plots import plot_learning_curve
-from jenga_gym.stats import wilson_interval
+from agents.plots import plot_learning_curve
+from agents.stats import wilson_interval
 
 
 def test_wilson_interval_rejects_bad_counts():

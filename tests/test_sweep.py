@@ -21,6 +21,7 @@ import yaml
 
 from agents import sweep
 from agents.runs import write_evaluations
+from agents.stats import seed_curve_band
 from agents.sweep import (
     SweepError,
     collect_runs,
@@ -32,7 +33,6 @@ from agents.sweep import (
     summarize_sweep,
 )
 from agents.training import build_parser as train_parser
-from jenga_gym.stats import seed_curve_band
 
 ENV = "JengaTower-v0"
 REPS = 300  # bootstrap resamples: enough for the checks, quick

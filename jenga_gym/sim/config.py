@@ -6,6 +6,8 @@ import math
 import numbers
 from dataclasses import dataclass
 
+from jenga_gym.validation import is_int_in
+
 __all__ = ["PhysicsConfig", "is_finite_number"]
 
 
@@ -77,7 +79,7 @@ class PhysicsConfig:
     def __post_init__(self) -> None:
         if not (math.isfinite(self.time_step) and 1e-4 <= self.time_step <= 1.0 / 240.0):
             raise ValueError(f"time_step must be in [1e-4, 1/240] s, got {self.time_step!r}")
-        if not (isinstance(self.solver_iterations, int) and 1 <= self.solver_iterations <= 500):
+        if not is_int_in(self.solver_iterations, 1, 500):
             raise ValueError(f"solver_iterations must be an int in [1, 500], got {self.solver_iterations!r}")
         if not (math.isfinite(self.control_frequency) and 1.0 <= self.control_frequency <= 0.5 / self.time_step):
             raise ValueError(
@@ -86,10 +88,9 @@ class PhysicsConfig:
             )
         if not (math.isfinite(self.block_friction) and 0.05 <= self.block_friction <= 2.0):
             raise ValueError(f"block_friction must be in [0.05, 2], got {self.block_friction!r}")
-        if self.dynamic_layers is not None and not (isinstance(self.dynamic_layers, int) and self.dynamic_layers >= 1):
+        if self.dynamic_layers is not None and not is_int_in(self.dynamic_layers, 1):
             raise ValueError(f"dynamic_layers must be None or an int >= 1, got {self.dynamic_layers!r}")
-        if self.free_air_iterations is not None and not (
-                isinstance(self.free_air_iterations, int) and 1 <= self.free_air_iterations <= 500):
+        if self.free_air_iterations is not None and not is_int_in(self.free_air_iterations, 1, 500):
             raise ValueError(
                 f"free_air_iterations must be None or an int in [1, 500], got {self.free_air_iterations!r}")
         for name in ("free_air_cup_collision", "sleep_resting_blocks", "keep_world", "sleeping"):

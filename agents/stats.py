@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 
 from jenga_gym.extras import require
+from jenga_gym.validation import is_int_in
 
 __all__ = ["wilson_interval", "DEFAULT_REPS", "seed_interval_estimates", "seed_curve_band"]
 
@@ -76,7 +77,7 @@ def _rliable():
 
 
 def _check_reps(reps: int) -> None:
-    if isinstance(reps, bool) or not isinstance(reps, (int, np.integer)) or reps < 1:
+    if not is_int_in(reps, 1):
         raise ValueError(f"reps must be an int >= 1, got {reps!r}")
 
 
