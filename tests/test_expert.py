@@ -121,7 +121,7 @@ TALL_BLOCKS = TowerLayout(block=BlockSpec(height=0.02), n_layers=12)
 def test_for_env_takes_the_action_mode_arm_and_tower():
     from stable_baselines3.common.vec_env import DummyVecEnv
 
-    env = gym.make(ENV_ID, action_mode="joint", spec=LONG_ARM, layout=TALL_BLOCKS)
+    env = gym.make(ENV_ID, action_mode="joint", arm=LONG_ARM, layout=TALL_BLOCKS)
     try:
         for expert in (ScriptedExpert.for_env(env), load_policy("scripted", env)):
             assert isinstance(expert, ScriptedExpert)
@@ -130,14 +130,14 @@ def test_for_env_takes_the_action_mode_arm_and_tower():
     finally:
         env.close()
     settings = ExpertSettings(approach_height=0.05)
-    venv = DummyVecEnv([lambda: gym.make(ENV_ID, action_mode="joint", spec=ArmSpec.table2())] * 2)
+    venv = DummyVecEnv([lambda: gym.make(ENV_ID, action_mode="joint", arm=ArmSpec.table2())] * 2)
     try:
         expert = ScriptedExpert.for_env(venv, settings)  # through get_attr
         assert expert.action_mode == "joint" and expert.spec == ArmSpec.table2() and expert.settings is settings
         assert expert.layout == TowerLayout()
     finally:
         venv.close()
-    gym_venv = gym.vector.SyncVectorEnv([lambda: gym.make(ENV_ID, spec=LONG_ARM)])
+    gym_venv = gym.vector.SyncVectorEnv([lambda: gym.make(ENV_ID, arm=LONG_ARM)])
     try:
         assert ScriptedExpert.for_env(gym_venv).spec == LONG_ARM
     finally:
@@ -147,9 +147,9 @@ def test_for_env_takes_the_action_mode_arm_and_tower():
 def test_for_env_refuses_a_vector_env_of_different_arms():
     from stable_baselines3.common.vec_env import DummyVecEnv
 
-    venv = DummyVecEnv([lambda: gym.make(ENV_ID), lambda: gym.make(ENV_ID, spec=LONG_ARM)])
+    venv = DummyVecEnv([lambda: gym.make(ENV_ID), lambda: gym.make(ENV_ID, arm=LONG_ARM)])
     try:
-        with pytest.raises(ValueError, match="differ in 'spec_arm'"):
+        with pytest.raises(ValueError, match="differ in 'arm'"):
             ScriptedExpert.for_env(venv)
     finally:
         venv.close()
@@ -160,7 +160,7 @@ def test_for_env_refuses_a_vector_env_of_different_arms():
 def test_joint_mode_expert_places_blocks_on_the_envs_arm(spec, how):
     # With the default arm's IK instead, the joint goals it sends miss on the long arm (0 of 3).
     # Table 2's wider q3, q4 limits are never needed here: that case checks the fix breaks nothing.
-    env = gym.make(ENV_ID, action_mode="joint", spec=spec)
+    env = gym.make(ENV_ID, action_mode="joint", arm=spec)
     expert = ScriptedExpert.for_env(env) if how == "for_env" else load_policy("scripted", env)
     try:
         for seed, layers in ((0, 0), (1, 9)):
@@ -346,7 +346,7 @@ for t in range(200):
     obs, reward, terminated, truncated, info = env.step(action)
     if terminated or truncated:
         break
-frozen = env.unwrapped._block in env.unwrapped.scene.blocks.frozen
+frozen = env.unwrapped.task.block in env.unwrapped.scene.blocks.frozen
 print("RESULT", info["is_success"], frozen, t + 1, flush=True)
 """
 
@@ -383,12 +383,11 @@ def test_cli_records_the_expert(tmp_path, capsys):
 
 def test_cli_aliases_set_the_env_kwargs(tmp_path, capsys):
     gif = tmp_path / "e.gif"
-    # --video and --every are the old names; --blocks/--start-layers/--action-mode set env kwargs.
+    # --video is --output's other name; --blocks/--start-layers/--action-mode set env kwargs.
     code = main(["--video", str(gif), "--blocks", "1", "--start-layers", "17", "--action-mode", "joint",
-                 "--every", "50", "--size", "16"])
+                 "--frame-every", "50", "--size", "16"])
     assert code == 0 and gif.exists()
     captured = capsys.readouterr()
-    assert "--every is deprecated, use --frame-every" in captured.err
     assert "placed 1/1 blocks" in captured.out
     # ceil(steps / 50) frames plus the last one: far fewer than the default stride's
     steps = int(captured.out.split(" steps")[0].rsplit(" ", 1)[1])
@@ -410,3 +409,37 @@ def test_cli_bad_arguments_exit_with_usage_errors(tmp_path, capsys, argv, messag
     assert exit_info.value.code == 2
     assert re.search(message, capsys.readouterr().err)
     assert not (tmp_path / "e.gif").exists()
+
+
+def test_the_every_alias_is_gone(capsys):
+    with pytest.raises(SystemExit) as exit_bad:
+        main(["--every", "5"])
+    assert exit_bad.value.code == 2 and "--every" in capsys.readouterr().err
+
+
+def test_the_expert_names_its_phase():
+    from agents.scripted import Phase
+
+    env = gym.make(ENV_ID, start_layers=0)
+    try:
+        expert = ScriptedExpert.for_env(env)
+        assert expert.phase is None
+        obs, _ = env.reset(seed=0)
+        seen = []
+        for _ in range(200):
+            action, _ = expert.predict(obs)
+            if not seen or seen[-1] != expert.phase:
+                seen.append(expert.phase)
+            obs, _, terminated, truncated, _ = env.step(action)
+            if terminated or truncated:
+                break
+        assert terminated
+        # A clean pick and place goes through these phases in this order.
+        order = [Phase.APPROACH, Phase.PICK, Phase.LIFT, Phase.CARRY, Phase.PLACE, Phase.RELEASE]
+        assert [p for p in seen if p in order][:1] == [Phase.APPROACH]
+        assert all(p in seen for p in order), seen
+        batch = {k: np.stack([v, v]) for k, v in obs.items()}
+        expert.predict(batch)
+        assert len(expert.phases) == 2
+    finally:
+        env.close()
