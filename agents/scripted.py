@@ -23,7 +23,7 @@ from agents.cli import EnvKwargsAction
 from agents.video import check_video_path, make_video_env, record_video
 from jenga_gym.envs.jenga_tower import ACTION_SCALES, obs_field
 from jenga_gym.extras import exits_on_missing_extra
-from jenga_gym.kinematics import ArmSpec, UnreachableError, inverse_kinematics, q5_for_heading
+from jenga_gym.kinematics import ArmSpec, inverse_kinematics_toward, q5_for_heading
 from jenga_gym.sim.config import is_finite_number
 from jenga_gym.tower import TowerLayout
 from jenga_gym.validation import is_int_in
@@ -244,7 +244,7 @@ class ScriptedExpert:
             action = np.concatenate([delta, [dyaw]]) / self._scale
         else:
             goal = obs_field(o, "joint_goal")
-            action = (self._ik(command + delta, cmd_yaw + dyaw, goal) - goal) / self._scale
+            action = (self._ik(command, command + delta, cmd_yaw + dyaw, goal) - goal) / self._scale
             # Scale the joint step as a whole so the tool keeps to the line.
             worst = float(np.max(np.abs(action)))
             if worst > 1.0:
@@ -252,10 +252,12 @@ class ScriptedExpert:
         action = np.clip(action, -1.0, 1.0)
         return np.append(action, 1.0 if suction else -1.0).astype(np.float32)
 
-    def _ik(self, position: np.ndarray, yaw: float, fallback: np.ndarray) -> np.ndarray:
-        try:
-            q = inverse_kinematics(tuple(float(v) for v in position), None, spec=self.spec)
-        except UnreachableError:
+    def _ik(self, start: np.ndarray, end: np.ndarray, yaw: float, fallback: np.ndarray) -> np.ndarray:
+        """Joint angles of the step from ``start`` toward ``end`` as far as the arm reaches (as the cartesian
+        mode steps), the tool at heading ``yaw``; ``fallback`` when ``start`` is out of reach. Without the
+        pull-back, a waypoint out of reach (the clearance height over the top layers) stopped the arm."""
+        q = inverse_kinematics_toward(start, end, self.spec)
+        if q is None:
             return fallback
         q[4] = q5_for_heading(q[0], yaw, self.spec)
         return q
@@ -304,10 +306,11 @@ class ScriptedExpert:
             xy_err = math.hypot(*(tool[:2] - top[:2]))
             yaw_err = abs(math.remainder(tool_yaw - yaw, math.pi))
             if xy_err > s.off_target_xy and math.hypot(*(tool[:2] - slot[:2])) < s.tower_radius:
-                # Over the tower (just after a placement): clear its top before moving sideways.
-                if tool[2] < carry_z - s.tower_clear_margin:
-                    return _Plan(np.array([tool[0], tool[1], carry_z + s.tower_clear_margin]), tool_yaw, False, fast,
-                                 Phase.CLEAR_TOWER)
+                # Over the tower (just after a placement): clear its top before moving sideways. Over the
+                # top layers the clearance height can be out of reach: rise as high as the arm reaches there.
+                clear_z = min(carry_z + s.tower_clear_margin, self._highest_tool_z(tool))
+                if tool[2] < clear_z - 2 * s.tower_clear_margin:
+                    return _Plan(np.array([tool[0], tool[1], clear_z]), tool_yaw, False, fast, Phase.CLEAR_TOWER)
                 return _Plan(np.array([top[0], top[1], carry_z + s.tower_clear_margin]), yaw, False, fast,
                              Phase.LEAVE_TOWER)
             descending = tool[2] < top[2] + s.approach_height - s.descent_depth

@@ -37,6 +37,7 @@ __all__ = [
     "chain_frames",
     "forward_kinematics",
     "inverse_kinematics",
+    "inverse_kinematics_toward",
     "within_limits",
     "tool_yaw",
     "frame_yaw",
@@ -408,6 +409,43 @@ def inverse_kinematics(
             problem = _limit_violation((q1, q2, q3, q4, q5), s)
             raise UnreachableError(f"IK target ({x:.4f}, {y:.4f}, {z:.4f}) m, elbow {elbow}: {problem}")
     return np.array((q1, q2, q3, q4, q5))
+
+
+def inverse_kinematics_toward(start, end, spec: ArmSpec | None = None, bisections: int = 12) -> np.ndarray | None:
+    """Top-down inverse kinematics (``yaw=None``, q5 = 0) of ``end``, or, when it is out of reach, of the
+    last reachable point on the straight segment from ``start`` (found by ``bisections`` halvings: 2^-12
+    of the segment by default, under 0.01 mm for a control step).
+
+    A step toward an unreachable target then still moves as far as the arm can, instead of not at
+    all: the cartesian action mode and the scripted expert's joint mode both step this way.
+
+    :param start: tool-tip position the step starts from, shape (3,) (m)
+    :param end: tool-tip position it asks for, shape (3,) (m)
+    :return: joint angles, shape (5,) (rad); None when ``start`` itself is out of reach
+    """
+    spec = spec or DEFAULT_SPEC
+
+    def solve(position):
+        try:
+            return inverse_kinematics(position, None, spec=spec)
+        except UnreachableError:
+            return None
+
+    q = solve(end)
+    if q is not None:
+        return q
+    best = solve(start)
+    if best is None:
+        return None
+    lo, hi = 0.0, 1.0
+    for _ in range(bisections):
+        mid = 0.5 * (lo + hi)
+        q = solve(start + mid * (end - start))
+        if q is None:
+            hi = mid
+        else:
+            lo, best = mid, q
+    return best
 
 
 def _reach_message(p, r: float, h: float, s: ArmSpec) -> str:

@@ -304,6 +304,20 @@ def test_expert_builds_three_blocks_in_a_row():
         env.close()
 
 
+@pytest.mark.parametrize("mode", ["cartesian", "joint"])
+def test_expert_finishes_the_tower_over_the_top_layers(mode):
+    # After the last block of layer 17 the clearance height is out of the arm's reach over the tower; the
+    # joint-mode expert used to stop there (block 52) in every whole build.
+    env = gym.make(ENV_ID, blocks_per_episode=6, start_layers=16, action_mode=mode)
+    try:
+        steps, info, terminated, truncated = run_episode(env, ScriptedExpert.for_env(env), seed=0)
+        assert terminated and not truncated and info["blocks_placed"] == 6, (mode, steps, info["blocks_placed"])
+        assert info["is_success"] and info["tower_stood"], mode
+        assert steps < 6 * 150, (mode, steps)  # ~110 per block measured; 200 is the limit
+    finally:
+        env.close()
+
+
 @pytest.mark.parametrize("mode, seed, layers, release_at",
                          [("cartesian", 0, 2, 3), ("joint", 1, 9, 10), ("cartesian", 2, 16, 20)])
 def test_expert_recovers_from_a_dropped_block(mode, seed, layers, release_at):

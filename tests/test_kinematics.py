@@ -23,6 +23,7 @@ from jenga_gym.kinematics import (
     forward_kinematics,
     frame_yaw,
     inverse_kinematics,
+    inverse_kinematics_toward,
     q5_for_heading,
     tool_yaw,
     within_limits,
@@ -998,3 +999,20 @@ def test_q5_for_heading_values_and_spec_limits():
 @pytest.mark.parametrize("value", [np.float32(0.2), np.int64(1)], ids=["float32", "int64"])
 def test_armspec_accepts_numpy_scalar_lengths(value):
     assert ArmSpec(d2=value).d2 == pytest.approx(float(value), rel=1e-6)
+
+
+def test_ik_toward_stops_at_the_edge_of_reach():
+    start = np.array([0.04, 0.32, 0.30])  # over the tower's top, just under the highest reach there
+    np.testing.assert_array_equal(inverse_kinematics_toward(start, start + [0.0, 0.0, -0.01]),
+                                  inverse_kinematics(start + [0.0, 0.0, -0.01], None))  # reachable: the end
+    end = start + np.array([0.0, 0.0, 0.05])
+    with pytest.raises(UnreachableError):
+        inverse_kinematics(end, None)
+    q = inverse_kinematics_toward(start, end)
+    reached = forward_kinematics(q)[:3, 3]
+    along = (reached - start) / (end - start)[2]
+    np.testing.assert_allclose(along[:2], 0.0, atol=1e-12)  # on the segment
+    assert 0.0 < along[2] < 1.0
+    with pytest.raises(UnreachableError):  # and at its edge: 2^-12 of the segment further is out of reach
+        inverse_kinematics(start + (along[2] + 2.0**-11) * (end - start), None)
+    assert inverse_kinematics_toward(np.array([0.0, 0.8, 0.0]), end) is None  # the start out of reach

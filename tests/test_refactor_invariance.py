@@ -5,6 +5,8 @@ The digests in ``tests/data/episode_digests.json`` were recorded from the code b
 into controllers, a task and an observation builder (issue 17). A refactor must leave them unchanged;
 a deliberate change of behaviour re-records them with ``python tests/test_refactor_invariance.py --record``
 and says so in its commit. Only the info keys recorded then are hashed, so new keys may be added.
+Re-recorded since: ``expert-joint-last-layer``, when the joint-mode expert learned to rise only as high as
+the arm reaches over the top layers (before, it stopped there for good).
 """
 
 from __future__ import annotations

@@ -11,10 +11,9 @@ import numpy as np
 
 from jenga_gym.kinematics import (
     ArmSpec,
-    UnreachableError,
     forward_kinematics,
     frame_yaw,
-    inverse_kinematics,
+    inverse_kinematics_toward,
     q5_for_heading,
 )
 from jenga_gym.sim.scene import SceneState
@@ -107,34 +106,12 @@ class CartesianController(Controller):
         if norm > _MAX_LEAD:
             new = tool + lead * (_MAX_LEAD / norm)
         new[2] = max(new[2], _Z_MIN)
-        q = self._reachable_q(target, new, state.joint_goal)
+        q = inverse_kinematics_toward(target, new, self.spec, _BISECTIONS)
+        if q is None:  # the goal itself is off the top-down manifold: stay put (turning only)
+            q = state.joint_goal.copy()
         yaw = goal_yaw + delta[3]
         q[4] = q5_for_heading(q[0], yaw, self.spec)
         return q
-
-    def _reachable_q(self, start: np.ndarray, end: np.ndarray, goal: np.ndarray) -> np.ndarray:
-        """Top-down IK of ``end``, or of the last reachable point on the segment from ``start``."""
-        q = self._ik_or_none(end)
-        if q is not None:
-            return q
-        lo, hi = 0.0, 1.0
-        best = self._ik_or_none(start)
-        if best is None:  # the goal itself is off the top-down manifold: stay put
-            return goal.copy()
-        for _ in range(_BISECTIONS):
-            mid = 0.5 * (lo + hi)
-            q = self._ik_or_none(start + mid * (end - start))
-            if q is None:
-                hi = mid
-            else:
-                lo, best = mid, q
-        return best
-
-    def _ik_or_none(self, position: np.ndarray) -> np.ndarray | None:
-        try:
-            return inverse_kinematics(position, None, spec=self.spec)
-        except UnreachableError:
-            return None
 
 
 CONTROLLERS: dict[str, type[Controller]] = {c.mode: c for c in (CartesianController, JointController)}
