@@ -15,7 +15,7 @@ JengaTower-v0:
        env_kwargs: {blocks_per_episode: 9, start_layers: 15}}
   pretrain_epochs: 40
   eval_episodes: 200
-  chain_eval: {episodes: 0, tower_every: 1, towers: 10}
+  chain_eval: {episodes: 0, tower_every: 1, towers: 20}
   buffer_size: 1000  # no online steps: the replay buffer is never filled
   batch_size: 256
   policy_kwargs: {net_arch: [256, 256, 256], features_extractor_class: agents.features.JengaFeatures}
