@@ -1,12 +1,12 @@
 # Joint action mode, behaviour cloning then DAgger: the actor of SAC cloned from the scripted expert's noisy
-# (DART) 3-block episodes, as sac_joint.yml, then two DAgger rounds on the run's own policy
+# (DART) 3-block episodes, as sac_joint.yml, then three DAgger rounds on the run's own policy
 # (agents/dagger.py): each round the policy builds 10 whole towers (54 blocks from layer 0) while the expert
-# labels every state it visits, those episodes join the pool, and the actor is cloned again on the pool for 40
-# epochs (with 10, one seed rose from 0/20 to 5/20 builds and the other fell from 1/20 to 0/20:
-# results/experiments/joint_dagger_epochs10). No RL steps: the online steps are the DAgger rounds' learner
-# steps. The clone is evaluated at step 0 and the policy after each round, each time on 50 single blocks and
-# 20 whole builds (chain_eval). python -m agents.sweep trains it over seeds. Its clone (sac_joint.yml's) built
-# 0/20 and 1/20 whole towers on seeds 0 and 1 (2% and 73% of the blocks; seed 0's hovers over the first slot).
+# labels every state, the expert taking over whenever the policy has placed nothing for 150 steps; those
+# episodes join the pool, and the actor is cloned afresh on the pool for 40 epochs. No RL steps: the online
+# steps are the DAgger rounds' learner steps. The clone is evaluated at step 0 and the policy after each
+# round, each time on 50 single blocks and 20 whole builds (chain_eval). Measured so far only with the
+# expert that stalled at block 52 in joint mode (results/experiments/joint_dagger_fresh_takeover, stopped
+# after one round: 0/20 -> 6/20 builds on seed 0, 1/20 -> 2/20 on seed 1); not yet with the fixed expert.
 JengaTower-v0:
   n_timesteps: 0
   env_kwargs: {action_mode: joint, blocks_per_episode: 1, start_layers: random, reward_type: sparse}

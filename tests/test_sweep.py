@@ -275,9 +275,12 @@ def test_ctrl_c_stops_running_runs_cleanly(tiny_conf, tmp_path, fake_train):
     raised_at = []
 
     def interrupt(index, result):  # Ctrl-C in the driver once the quick run is done and the long one runs
-        deadline = time.monotonic() + 30
+        # Wait as long as it takes the long run to start: on a loaded machine (CI beside training) 30 s were not
+        # enough, and a Ctrl-C before the stand-in started was not what this test measures.
+        deadline = time.monotonic() + _GRACE
         while not (long_run / "running").exists() and time.monotonic() < deadline:
             time.sleep(0.2)
+        assert (long_run / "running").exists(), "the long run never started"
         raised_at.append(time.monotonic())
         raise KeyboardInterrupt
 
