@@ -1,11 +1,10 @@
-# Joint action mode (the shipped joint-mode SAC): the actor of SAC cloned from the scripted expert in
-# joint mode, no online steps (n_timesteps 0; an earlier run of the online recipe, sac_online.yml,
-# chose its step-0 clone as its best model). 300 noisy (DART) 3-block expert episodes (158 042
-# transitions; noise 0.5, suction flips 0.02), recorded the first time into
-# out/demos/dart_joint_3blocks, cloned for 40 epochs through agents.features.JengaFeatures.
-# The one evaluation (step 0) is the run's result: 200 single blocks over all layers and 5 whole
-# builds (chain_eval). Over seeds 0-2 (results/sweeps/sac_joint): 200/200 single blocks each, whole
-# builds 0/5, 4/5, 3/5. Long chains (sac_joint_tower.yml) did worse for the whole tower.
+# Joint action mode, the actor of SAC cloned from 300 noisy (DART) 3-block expert episodes (noise 0.5,
+# suction flips 0.02), recorded the first time into out/demos/dart_joint_3blocks, 40 epochs through
+# agents.features.JengaFeatures, no online steps. Shipped until 2026-12-18 (the joint model is now
+# sac_joint_tower.yml's). Over seeds 0-2 (results/sweeps/sac_joint, data of the joint expert that stalled at
+# block 52 and of an older physics): 200/200 single blocks each, whole builds 0/5, 4/5, 3/5; from a
+# recording of 2026-12-18 with that expert, 0/20 and 1/20 (seeds 0, 1). Not yet re-measured with the
+# expert that finishes the tower. sac_joint_dagger.yml starts from this clone.
 JengaTower-v0:
   n_timesteps: 0
   env_kwargs: {action_mode: joint, blocks_per_episode: 1, start_layers: random, reward_type: sparse}

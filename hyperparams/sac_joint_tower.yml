@@ -1,9 +1,11 @@
-# An experiment, not shipped: the recipe of sac.yml (long chains, two pooled DART datasets, clone
-# only) in joint mode. 240 episodes of 6 blocks from random start layers (0-16; 11% of them place all
-# six; 240 334 transitions) and 100 of 9 blocks from layer 15 (none places all nine; 141 330).
-# Seeds 0 and 1 (results/sweeps/sac_joint_tower; seed 2 was stopped to free the machine): 200/200
-# single blocks each, whole builds 0/10 and 0/10 (61% and 54% of the blocks), worse than the 3-block
-# clone of sac_joint.yml (0/5, 4/5, 3/5).
+# The shipped joint-mode SAC (models/bc_sac_joint_JengaTower-v0.zip is training seed 0): the recipe of
+# sac.yml in joint mode, the actor of SAC cloned from long chains, no online steps. Two DART datasets (noise
+# 0.5, suction flips 0.02), recorded the first time and pooled: 240 episodes of 6 blocks from random start
+# layers (242 636 transitions; 25 place all six) and 100 of 9 blocks from layer 15 (144 208; 2 place all
+# nine). The one evaluation (step 0) is the run's result: 200 single blocks over all layers and 20 whole
+# builds. Seeds 0-2 from a fresh clone (results/sweeps/sac_joint_tower): single blocks 200, 200, 198 of
+# 200; whole builds 3/20, 14/20, 0/20. With the data of the joint expert that stalled at block 52
+# (before 2026-12-18) the same recipe built 0/10 and 0/10.
 JengaTower-v0:
   n_timesteps: 0
   env_kwargs: {action_mode: joint, blocks_per_episode: 1, start_layers: random, reward_type: sparse}
