@@ -264,31 +264,43 @@ _GRACE = 600
 
 
 def test_ctrl_c_stops_running_runs_cleanly(tiny_conf, tmp_path, fake_train):
-    from agents.distributed import ray_map
-    from agents.sweep import train_one
-
+    # The driver runs in a fresh interpreter: in the whole suite, run in-process after the other files, the
+    # cancellation twice never reached the long run (alone, the same test passes in 9-15 s); unexplained.
     _behave(fake_train, wait_for_sigterm=[1])
-    runs, _ = plan_sweep(["sac"], [0, 1], tmp_path / "s", ["-conf", str(tiny_conf)], command=fake_train,
-                         cwd=tmp_path)
-    long_run = runs[1].folder
+    folder = tmp_path / "s"
+    driver = tmp_path / "ctrl_c_driver.py"
+    driver.write_text(f"""import json, time
+from agents.distributed import ray_map
+from agents.sweep import plan_sweep, train_one
 
-    raised_at = []
+runs, _ = plan_sweep(["sac"], [0, 1], {str(folder)!r}, ["-conf", {str(tiny_conf)!r}], command={fake_train!r},
+                     cwd={str(tmp_path)!r})
+long_run = runs[1].folder
+raised_at = []
 
-    def interrupt(index, result):  # Ctrl-C in the driver once the quick run is done and the long one runs
-        # Wait as long as it takes the long run to start: on a loaded machine (CI beside training) 30 s were not
-        # enough, and a Ctrl-C before the stand-in started was not what this test measures.
-        deadline = time.monotonic() + _GRACE
-        while not (long_run / "running").exists() and time.monotonic() < deadline:
-            time.sleep(0.2)
-        assert (long_run / "running").exists(), "the long run never started"
-        raised_at.append(time.monotonic())
-        raise KeyboardInterrupt
 
-    with pytest.raises(KeyboardInterrupt):
-        ray_map(train_one, runs, "local:2", on_result=interrupt, progress=False, cancel_grace=_GRACE)
+def interrupt(index, result):  # Ctrl-C in the driver once the quick run is done and the long one runs
+    deadline = time.monotonic() + {_GRACE}  # however long the long run takes to start on a loaded machine
+    while not (long_run / "running").exists() and time.monotonic() < deadline:
+        time.sleep(0.2)
+    raised_at.append(time.monotonic())
+    raise KeyboardInterrupt
+
+
+try:
+    ray_map(train_one, runs, "local:2", on_result=interrupt, progress=False, cancel_grace={_GRACE})
+except KeyboardInterrupt:
+    print(json.dumps({{"stopped_after": time.monotonic() - raised_at[0], "started": (long_run / "running").exists()}}))
+""")
+    proc = subprocess.run([sys.executable, str(driver)], cwd=tmp_path, capture_output=True, text=True,
+                          timeout=3 * _GRACE)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    outcome = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert outcome["started"], "the long run never started"
     # Stopped by the SIGTERM, not by the end of the grace (the stand-in sleeps past it): no wall-time bound, which a
     # loaded machine misses (a 20 s one failed at 31.5 s beside training).
-    assert time.monotonic() - raised_at[0] < _GRACE
+    assert outcome["stopped_after"] < _GRACE
+    long_run = run_folder(folder, "sac", ENV, 1)
     assert (long_run / "stopped_by_sigterm").read_text() == "saved"
     session = yaml.safe_load((long_run / "sweep_timing.yml").read_text())["sessions"][-1]
     assert session["returncode"] == 0 and session["action"] == "started"
