@@ -43,8 +43,10 @@ import argparse
 import logging
 import os
 import re
+import signal
 import socket
 import sys
+import threading
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
@@ -293,7 +295,13 @@ class WorkerCache:
 def _run_in_worker(fn: Callable[[T], R], item: T) -> R:
     """``fn(item)`` in a Ray worker, on one thread: the task holds one CPU. OpenMP/BLAS read their thread count
     when loaded, so it is set before ``fn`` imports torch; a worker that imported torch for an earlier task
-    keeps its pool, so that pool is set too. Subprocesses of ``fn`` inherit the variables."""
+    keeps its pool, so that pool is set too. Subprocesses of ``fn`` inherit the variables.
+
+    SIGINT is Ray's way to cancel a running task (a KeyboardInterrupt in it); a runtime started from a
+    background job inherits SIGINT ignored, which made every cancellation wait out its grace, so the worker
+    takes it back."""
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGINT, signal.default_int_handler)
     os.environ.update(WORKER_ENV)
     torch = sys.modules.get("torch")
     if torch is not None:

@@ -264,8 +264,8 @@ _GRACE = 600
 
 
 def test_ctrl_c_stops_running_runs_cleanly(tiny_conf, tmp_path, fake_train):
-    # The driver runs in a fresh interpreter: in the whole suite, run in-process after the other files, the
-    # cancellation twice never reached the long run (alone, the same test passes in 9-15 s); unexplained.
+    # The driver runs in a fresh interpreter with SIGINT ignored, as a shell's background job has it: Ray cancels a
+    # running task with SIGINT, and workers that inherited it ignored never stopped (the grace ran out).
     _behave(fake_train, wait_for_sigterm=[1])
     folder = tmp_path / "s"
     driver = tmp_path / "ctrl_c_driver.py"
@@ -293,7 +293,7 @@ except KeyboardInterrupt:
     print(json.dumps({{"stopped_after": time.monotonic() - raised_at[0], "started": (long_run / "running").exists()}}))
 """)
     proc = subprocess.run([sys.executable, str(driver)], cwd=tmp_path, capture_output=True, text=True,
-                          timeout=3 * _GRACE)
+                          timeout=3 * _GRACE, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))
     assert proc.returncode == 0, proc.stderr[-2000:]
     outcome = json.loads(proc.stdout.strip().splitlines()[-1])
     assert outcome["started"], "the long run never started"
