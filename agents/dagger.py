@@ -24,12 +24,10 @@ from pathlib import Path
 from typing import Any
 
 from agents.cli import check_int_setting, settings_from_yaml
-from agents.runs import save_model, write_yaml
+from agents.runs import DAGGER, PROGRESS, save_model, write_yaml
 
-__all__ = ["DaggerSettings", "DAGGER_FOLDER", "REFITS", "rounds_done", "dagger_round"]
+__all__ = ["DaggerSettings", "REFITS", "rounds_done", "dagger_round"]
 
-DAGGER_FOLDER = "dagger"
-_PROGRESS = "progress.yml"
 # Reset seeds of DAgger episodes: away from the evaluations' (0..., 10 000 + ...) and the shipped recordings'.
 _SEED_PER_TRAINING_SEED = 10_000
 _SEED_PER_ROUND = 1_000
@@ -85,7 +83,7 @@ def rounds_done(run: Path) -> list[dict[str, Any]]:
     """The rounds a run has finished, as ``dagger/progress.yml`` lists them (none: ``[]``)."""
     import yaml
 
-    path = Path(run) / DAGGER_FOLDER / _PROGRESS
+    path = Path(run) / DAGGER / PROGRESS
     return list(yaml.safe_load(path.read_text()).get("rounds", [])) if path.exists() else []
 
 
@@ -110,7 +108,7 @@ def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, 
     from agents.dataset import load_demos, to_transitions
     from agents.recording import record_demos
 
-    folder = Path(run) / DAGGER_FOLDER
+    folder = Path(run) / DAGGER
     folder.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     learner = folder / f"learner_{round_index}.zip"
@@ -133,7 +131,7 @@ def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, 
               "expert_steps": _expert_steps(episodes), "pool_transitions": int(len(data["action"])),
               "loss": [round(losses[0], 5), round(losses[-1], 5)], "num_timesteps": int(model.num_timesteps),
               "wall_seconds": round(time.perf_counter() - start, 1)}
-    write_yaml(folder / _PROGRESS, {"rounds": [*rounds_done(run), record]}, sort_keys=False)
+    write_yaml(folder / PROGRESS, {"rounds": [*rounds_done(run), record]}, sort_keys=False)
     helped = f", {record['expert_steps']} of them the expert's" if settings.takeover_after else ""
     print(f"[dagger] round {round_index}: {recording.successes}/{recording.attempts} episodes completed "
           f"({recording.transitions} steps{helped}; the expert labelled every state); cloned "

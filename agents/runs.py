@@ -13,6 +13,8 @@
 ``demos_timing.yml``                    wall time of recording, replay-buffer seeding and cloning
 ``learning_curve.png``                  the periodic evaluation as a curve
 ``comparison/``                         the closing comparison with the scripted expert
+``dagger/``                             DAgger rounds: ``round_<r>/`` datasets, ``learner_<r>.zip``
+                                        policies that made them, ``progress.yml`` the rounds done
 ``tb/``                                 TensorBoard logs
 ======================================  =========================================================
 
@@ -46,6 +48,7 @@ BEST_MODEL = "best_model.zip"
 LEARNING_CURVE = "learning_curve.png"
 COMPARISON = "comparison"
 TENSORBOARD = "tb"
+DAGGER = "dagger"  # its own progress.yml (PROGRESS) lists the rounds done
 SWEEP_TIMING = "sweep_timing.yml"  # the wall time of every session agents.sweep ran
 
 

@@ -24,9 +24,8 @@ from agents.video import check_video_path, make_video_env, record_video
 from jenga_gym.envs.jenga_tower import ACTION_SCALES, obs_field
 from jenga_gym.extras import exits_on_missing_extra
 from jenga_gym.kinematics import ArmSpec, inverse_kinematics_toward, q5_for_heading
-from jenga_gym.sim.config import is_finite_number
 from jenga_gym.tower import TowerLayout
-from jenga_gym.validation import is_int_in
+from jenga_gym.validation import is_finite_number, is_int_in
 
 __all__ = ["ExpertSettings", "Phase", "ScriptedExpert", "main"]
 

@@ -36,8 +36,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import shutil
-import signal
 import subprocess
 import sys
 import time
@@ -67,6 +65,7 @@ from agents.runs import (
 )
 from agents.runs import run_folder as _run_folder
 from agents.stats import DEFAULT_REPS
+from agents.supervise import exclusive_lock, run_supervised
 from agents.sweep_summary import SUMMARY, collect_runs, summarize_sweep
 from agents.training import TrainConfig, demo_entries
 from agents.training import build_parser as build_train_parser
@@ -79,8 +78,10 @@ __all__ = ["RunSpec", "DemoJob", "run_id", "run_folder", "run_state", "plan_swee
 REPO = Path(__file__).resolve().parent.parent
 LOGS = "sweep_logs"
 RUN_ID_FLAG = "--run-id"
-# train.py flags the sweep sets for every run; given among the pass-through flags they would contradict it.
-_OWN_TRAIN_FLAGS = ("--seed", "--algo", "--env", "-f", "--log-folder", "--resume", RUN_ID_FLAG, "--no-progress")
+# train.py's flags the sweep sets for every run (destination: flag); among the pass-through flags they would
+# contradict it.
+_OWN_TRAIN_FLAGS = {"seed": "--seed", "algo": "--algo", "env": "--env", "log_folder": "-f/--log-folder",
+                    "resume": "--resume", "run_id": RUN_ID_FLAG, "no_progress": "--no-progress"}
 # What makes two runs the same experiment; the step target may grow (a rerun with a larger -n continues).
 _IDENTITY_KEYS = ("algo", "env", "seed", "env_kwargs", "hyperparams", "demos")
 
@@ -188,37 +189,6 @@ def _move_aside(folder: Path) -> Path:
     return target
 
 
-def _launcher() -> list[str]:
-    """A prefix that makes ``train.py`` receive SIGTERM (and save) if the Ray worker running it dies."""
-    setpriv = shutil.which("setpriv") if sys.platform.startswith("linux") else None
-    return [setpriv, "--pdeathsig", "TERM", "--"] if setpriv else []
-
-
-def _lock(spec: RunSpec):
-    """An exclusive lock on the run, held by the returned file (and by ``train.py``, which inherits it: a
-    retry of this task after its worker died waits until an orphaned ``train.py`` has finished)."""
-    path = spec.folder.with_name(f".{spec.folder.name}.lock")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle = open(path, "a")
-    try:
-        import fcntl  # POSIX only: the lock is skipped where it is missing
-
-        fcntl.flock(handle.fileno(), fcntl.LOCK_EX)
-    except ImportError:  # no fcntl (Windows): one sweep per folder at a time is then up to the user
-        pass
-    return handle
-
-
-def _wait(child: subprocess.Popen) -> int:
-    """``child.wait()`` in short slices: Ray cancels a task by raising KeyboardInterrupt in its thread, which
-    happens only while Python code runs, never during one long blocking wait."""
-    while True:
-        try:
-            return child.wait(timeout=0.5)
-        except subprocess.TimeoutExpired:
-            continue
-
-
 def _record_session(folder: Path, session: dict) -> float:
     """Append a session to the run's ``sweep_timing.yml``. :return: the total wall seconds so far"""
     path = folder / SWEEP_TIMING
@@ -236,7 +206,7 @@ def train_one(spec: RunSpec) -> dict[str, Any]:
     :return: ``algo``, ``seed``, ``run``, ``action`` (``skipped``, ``resumed``, ``started``, ``restarted``),
         ``returncode``, ``state`` after the session, ``wall_seconds`` of it and ``log``
     """
-    with _lock(spec) as lock:
+    with exclusive_lock(spec.folder.with_name(f".{spec.folder.name}.lock")) as lock:
         state = spec.state()
         result = {"algo": spec.algo, "seed": spec.seed, "run": str(spec.folder), "log": str(spec.log),
                   "returncode": 0, "wall_seconds": 0.0}
@@ -253,27 +223,16 @@ def train_one(spec: RunSpec) -> dict[str, Any]:
         spec.log.parent.mkdir(parents=True, exist_ok=True)
         started = datetime.now(timezone.utc)
         start = time.perf_counter()
-        returncode: int | None = None
+        exit_code: list[int] = []
         try:
             with open(spec.log, "a") as log:
                 line = portable_command(command, spec.cwd)
                 log.write(f"\n=== {started.isoformat(timespec='seconds')} {action}: {line}\n")
                 log.flush()
-                # Its own session: a Ctrl-C at the terminal reaches train.py only as the one SIGTERM sent below.
-                child = subprocess.Popen([*_launcher(), *command], cwd=spec.cwd, stdout=log, stderr=subprocess.STDOUT,
-                                         stdin=subprocess.DEVNULL, pass_fds=(lock.fileno(),), start_new_session=True)
-                try:
-                    returncode = _wait(child)
-                except BaseException:  # the sweep was cancelled (Ctrl-C): let train.py save, as on its own Ctrl-C
-                    child.send_signal(signal.SIGTERM)
-                    try:
-                        returncode = child.wait(timeout=120)
-                    except subprocess.TimeoutExpired:
-                        child.kill()
-                        returncode = child.wait()
-                    raise
+                run_supervised(command, spec.cwd, log, pass_fds=(lock.fileno(),), on_exit=exit_code.append)
         finally:
             wall = round(time.perf_counter() - start, 1)
+            returncode = exit_code[0] if exit_code else None
             if spec.folder.is_dir():
                 _record_session(spec.folder, {"started": started.isoformat(timespec="seconds"), "action": action,
                                               "wall_seconds": wall, "returncode": returncode})
@@ -339,15 +298,16 @@ def _normalised(value):
     return yaml.safe_load(yaml.safe_dump(value))
 
 
-def _is_own_flag(arg: str) -> bool:
-    """Whether ``arg`` is one of the flags the sweep sets, also as train.py's parser would read an abbreviation
-    (``--se 3``) or an attached value (``--seed=3``, ``-fDIR``)."""
-    name = arg.split("=", 1)[0]
-    if name in _OWN_TRAIN_FLAGS:
-        return True
-    if name.startswith("--"):
-        return len(name) > 2 and any(flag.startswith(name) for flag in _OWN_TRAIN_FLAGS if flag.startswith("--"))
-    return name.startswith("-f")
+def _own_flags_given(train_args: Sequence[str], prog: str) -> list[str]:
+    """The flags among ``train_args`` that the sweep sets itself, as ``train.py``'s parser reads them (an
+    abbreviation such as ``--se 3`` and an attached value such as ``--seed=3`` or ``-fDIR`` included): each
+    own destination defaults to a marker, and one that no longer holds it was given. A bad flag exits 2."""
+    unset = object()
+    probe = build_train_parser()
+    probe.prog = prog
+    probe.set_defaults(**{dest: unset for dest in _OWN_TRAIN_FLAGS})
+    given, _ = probe.parse_known_args(list(train_args))
+    return [flag for dest, flag in _OWN_TRAIN_FLAGS.items() if getattr(given, dest) is not unset]
 
 
 def plan_sweep(algos: Sequence[str], seeds: Sequence[int], log_folder: str | Path, train_args: Sequence[str],
@@ -377,14 +337,14 @@ def plan_sweep(algos: Sequence[str], seeds: Sequence[int], log_folder: str | Pat
         raise SweepError(f"--seeds lists a seed more than once: {sorted({s for s in seeds if seeds.count(s) > 1})}")
     if min(seeds) < 0:
         raise SweepError(f"--seeds must be >= 0, got {min(seeds)}")
-    own = [a for a in train_args if _is_own_flag(a)]
-    if own:
-        raise SweepError(f"{own[0].split('=', 1)[0]} is (or abbreviates) a flag the sweep sets for every run; give "
-                         f"seeds with --seeds, algorithms with --algo, the folder with -f")
     parser = build_train_parser()
+    parser.prog = "python -m agents.sweep (a train.py flag)"
+    own = _own_flags_given(train_args, parser.prog)
+    if own:
+        raise SweepError(f"{own[0]} (given in full or abbreviated) is a flag the sweep sets for every run; give "
+                         f"seeds with --seeds, algorithms with --algo, the folder with -f")
     cwd = str(Path(cwd or os.getcwd()).resolve())
     log_folder = str(Path(cwd, log_folder).resolve())
-    parser.prog = "python -m agents.sweep (a train.py flag)"
     runs, demos = [], {}
     for algo in algos:
         for k, seed in enumerate(seeds):

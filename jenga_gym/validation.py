@@ -5,10 +5,11 @@ A bool is an int to Python but never a count or an index to a caller, so both ch
 
 from __future__ import annotations
 
+import math
 import numbers
 from typing import Any
 
-__all__ = ["is_int_in", "is_number_in"]
+__all__ = ["is_int_in", "is_number_in", "is_finite_number"]
 
 
 def is_int_in(value: Any, lo: int | None = None, hi: int | None = None) -> bool:
@@ -23,3 +24,8 @@ def is_number_in(value: Any, lo: float, hi: float) -> bool:
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         return False
     return lo <= value <= hi
+
+
+def is_finite_number(value: Any) -> bool:
+    """A real, finite number (Python's or numpy's, not a bool): the first half of a setting's range check."""
+    return isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(value)

@@ -400,6 +400,8 @@ def test_bool_steps_per_block_rejected():
         ({"feeder": {"jitter": 0.0}}, r"feeder has no field 'jitter'; its fields are \['jitter_xy'"),
         ({"feeder": {"jitter_xy": 0.05}}, r"jitter_xy must be in \[0, 0.03\]"),
         ({"physics": {"time_step": 0.01}}, r"time_step must be in"),
+        ({"physics": {"time_step": "fast"}}, r"time_step must be in \[1e-4, 1/240\] s, got 'fast'"),
+        ({"physics": {"gravity": None}}, r"gravity must be in \[0, 20\] m/s\^2, got None"),
     ],
 )
 def test_bad_arguments_raise(kwargs, pattern):

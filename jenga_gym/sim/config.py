@@ -2,19 +2,11 @@
 
 from __future__ import annotations
 
-import math
-import numbers
 from dataclasses import dataclass
 
-from jenga_gym.validation import is_int_in
+from jenga_gym.validation import is_finite_number, is_int_in
 
-__all__ = ["PhysicsConfig", "is_finite_number"]
-
-
-def is_finite_number(value) -> bool:
-    """A real, finite number: an int or a float, numpy's too (a bool is not one here); the first
-    half of a setting's range check."""
-    return isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(value)
+__all__ = ["PhysicsConfig"]
 
 
 @dataclass(frozen=True)
@@ -77,16 +69,16 @@ class PhysicsConfig:
     gravity: float = 9.81
 
     def __post_init__(self) -> None:
-        if not (math.isfinite(self.time_step) and 1e-4 <= self.time_step <= 1.0 / 240.0):
+        if not (is_finite_number(self.time_step) and 1e-4 <= self.time_step <= 1.0 / 240.0):
             raise ValueError(f"time_step must be in [1e-4, 1/240] s, got {self.time_step!r}")
         if not is_int_in(self.solver_iterations, 1, 500):
             raise ValueError(f"solver_iterations must be an int in [1, 500], got {self.solver_iterations!r}")
-        if not (math.isfinite(self.control_frequency) and 1.0 <= self.control_frequency <= 0.5 / self.time_step):
+        if not (is_finite_number(self.control_frequency) and 1.0 <= self.control_frequency <= 0.5 / self.time_step):
             raise ValueError(
                 f"control_frequency must be in [1, {0.5 / self.time_step:g}] Hz for time_step {self.time_step:g} s, "
                 f"got {self.control_frequency!r}"
             )
-        if not (math.isfinite(self.block_friction) and 0.05 <= self.block_friction <= 2.0):
+        if not (is_finite_number(self.block_friction) and 0.05 <= self.block_friction <= 2.0):
             raise ValueError(f"block_friction must be in [0.05, 2], got {self.block_friction!r}")
         if self.dynamic_layers is not None and not is_int_in(self.dynamic_layers, 1):
             raise ValueError(f"dynamic_layers must be None or an int >= 1, got {self.dynamic_layers!r}")
@@ -99,7 +91,7 @@ class PhysicsConfig:
         if self.sleep_resting_blocks and not self.sleeping:
             raise ValueError("sleep_resting_blocks=True needs sleeping=True (a block that may not sleep cannot be "
                              "put to sleep)")
-        if not (math.isfinite(self.gravity) and 0.0 <= self.gravity <= 20.0):
+        if not (is_finite_number(self.gravity) and 0.0 <= self.gravity <= 20.0):
             raise ValueError(f"gravity must be in [0, 20] m/s^2, got {self.gravity!r}")
 
     @property

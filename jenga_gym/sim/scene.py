@@ -10,10 +10,11 @@ import numpy as np
 from jenga_gym.kinematics import ArmSpec
 from jenga_gym.sim.arm import Arm
 from jenga_gym.sim.blocks import Blocks
-from jenga_gym.sim.config import PhysicsConfig, is_finite_number
+from jenga_gym.sim.config import PhysicsConfig
 from jenga_gym.sim.suction import Suction
 from jenga_gym.sim.world import World
 from jenga_gym.tower import TowerLayout
+from jenga_gym.validation import is_finite_number
 
 __all__ = ["FeederConfig", "JengaScene", "SceneState"]
 
