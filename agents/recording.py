@@ -52,6 +52,7 @@ from tqdm import tqdm
 
 import jenga_gym  # noqa: F401  (registers the environment)
 from agents.distributed import WorkerCache, check_ray_address, ray_map, ray_runtime
+from agents.inference import lean
 from agents.policies import load_policy
 from agents.rollout import episode_options, run_episode
 from agents.scripted import ScriptedExpert
@@ -153,7 +154,7 @@ class LearnerActs:
     def __init__(self, learner, expert, takeover_after: int = 0):
         if not is_int_in(takeover_after, 0):
             raise ValueError(f"takeover_after must be an int >= 0 (0: never), got {takeover_after!r}")
-        self.learner, self.expert, self.takeover_after = learner, expert, int(takeover_after)
+        self.learner, self.expert, self.takeover_after = lean(learner), expert, int(takeover_after)
         self.label: np.ndarray | None = None
         self.seed(0)
 

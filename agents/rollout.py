@@ -13,6 +13,8 @@ from dataclasses import dataclass, field
 
 import gymnasium as gym
 
+from agents.inference import lean
+
 __all__ = ["EpisodeResult", "episode_options", "run_episode"]
 
 
@@ -53,6 +55,7 @@ def run_episode(policy, env: gym.Env, seed: int, options: dict | None, name: str
     :param on_step: called with the step's index after each step (a video renders there)
     """
     start = time.perf_counter()
+    policy = lean(policy)  # an SB3 model's one-observation predict without its per-call overhead
     obs, info = env.reset(seed=seed, options=options)
     steps = 0
     while True:
