@@ -1,0 +1,114 @@
+"""Benchmark: a whole build driven by a trained model, against the same build driven by the expert.
+
+``python bench/policy_build.py [--model models/bc_sac_JengaTower-v0.zip] [--builds N] [--seed S]``
+
+What every learned evaluation, DAgger round and recording pays per step is the env step plus the model's
+``predict``. Each round builds the 54-block tower from an empty table three times on the same reset seed
+(S + round), in an order rotated from round to round: with the scripted expert; with the model through
+SB3's ``model.predict``; and with it through :func:`agents.inference.lean`, the one-observation path every
+rollout of the project uses. The wall time of a build counts the policy and the env (not the reset).
+Printed: wall seconds per build, each model build's ratio to the expert's build of the same round (the aim
+of issue 18 is <= 1.2x for the lean path), the mean time of one predict call, and whether the two model
+builds took the same steps and placed the same blocks (they must: the lean path's actions are
+bit-identical). Ratios are medians over the rounds; absolute times drift with load.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+
+from common import REPO_ROOT, load_avg, machine_info, quiet_stdout  # also puts the checkout on sys.path
+
+with quiet_stdout():
+    import gymnasium as gym
+    import pybullet  # noqa: F401  (its banner goes to fd 1 on import)
+
+    import jenga_gym  # registers JengaTower-v0
+    from agents.inference import lean
+    from agents.policies import algo_of_model, load_policy
+    from agents.scripted import ScriptedExpert
+
+AIM_RATIO = 1.2  # issue 18: a model's whole build within 1.2x the expert's wall time
+
+
+class _SB3Predict:
+    """The model behind SB3's own ``predict`` (no lean path)."""
+
+    def __init__(self, model):
+        self.model = model
+
+    def predict(self, obs, deterministic=True):
+        return self.model.predict(obs, deterministic=deterministic)
+
+
+def build(env, policy, seed: int) -> dict:
+    """One whole build; wall time of the policy and the env, and of the policy alone."""
+    obs, info = env.reset(seed=seed)
+    steps, predict_s = 0, 0.0
+    start = time.perf_counter()
+    while True:
+        t = time.perf_counter()
+        action, _ = policy.predict(obs, deterministic=True)
+        predict_s += time.perf_counter() - t
+        obs, _, terminated, truncated, info = env.step(action)
+        steps += 1
+        if terminated or truncated:
+            break
+    return {"wall": time.perf_counter() - start, "steps": steps, "predict_ms": 1e3 * predict_s / steps,
+            "placed": int(info["blocks_placed"]), "built": bool(info["is_success"])}
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--model", default=str(REPO_ROOT / "models" / "bc_sac_JengaTower-v0.zip"),
+                        help="a saved SB3 model (its action mode is read from the file name: '_joint' or not)")
+    parser.add_argument("--builds", type=int, default=2, help="rounds (default 2)")
+    parser.add_argument("--seed", type=int, default=0, help="reset seed of round 1 (default 0)")
+    args = parser.parse_args(argv)
+    if args.builds < 1:
+        parser.error(f"--builds must be >= 1, got {args.builds}")
+    if not Path(args.model).is_file():
+        parser.error(f"--model {args.model!r} does not exist")
+    mode = "joint" if "_joint" in Path(args.model).name else "cartesian"
+    print(machine_info(("numpy", "pybullet", "gymnasium", "torch", "stable-baselines3")))
+    print(f"model {Path(args.model).name} ({algo_of_model(args.model)}, {mode} mode); load avg {load_avg()}")
+    env = gym.make(jenga_gym.ENV_ID, action_mode=mode, blocks_per_episode=54, start_layers=0)
+    model = load_policy(args.model, env)
+    policies = {"expert": ScriptedExpert.for_env(env), "model.predict": _SB3Predict(model), "lean": lean(model)}
+    names = list(policies)
+    rows: dict[str, list[dict]] = {name: [] for name in names}
+    for r in range(args.builds):
+        for name in names[r % len(names):] + names[:r % len(names)]:
+            row = build(env, policies[name], args.seed + r)
+            rows[name].append(row)
+            print(f"round {r + 1}/{args.builds} {name}: {row['wall']:.1f} s, {row['steps']} steps, "
+                  f"{row['predict_ms']:.3f} ms per predict, placed {row['placed']}/54, built {row['built']}",
+                  flush=True)
+    med = statistics.median
+    print()
+    print(f"whole 54-block build from an empty table, median of {args.builds} rounds")
+    header = f"{'policy':<14} {'wall s':>7} {'x expert':>9} {'ms/predict':>11} {'steps':>6} {'placed':>7}"
+    print(header)
+    print("-" * len(header))
+    for name in names:
+        ratio = med(row["wall"] / base["wall"] for row, base in zip(rows[name], rows["expert"], strict=True))
+        print(f"{name:<14} {med(r['wall'] for r in rows[name]):>7.1f} {ratio:>8.2f}x "
+              f"{med(r['predict_ms'] for r in rows[name]):>11.3f} {med(r['steps'] for r in rows[name]):>6.0f} "
+              f"{min(r['placed'] for r in rows[name]):>4}/54")
+    same = all((a["steps"], a["placed"]) == (b["steps"], b["placed"])
+               for a, b in zip(rows["model.predict"], rows["lean"], strict=True))
+    lean_ratio = med(row["wall"] / base["wall"] for row, base in zip(rows["lean"], rows["expert"], strict=True))
+    print(f"lean and model.predict builds the same (steps, blocks placed): {same}")
+    print(f"aim (lean): <= {AIM_RATIO:.1f}x the expert's build: {lean_ratio:.2f}x "
+          f"{'met' if lean_ratio <= AIM_RATIO else 'NOT met'}")
+    print(f"load avg at the end {load_avg()}")
+    env.close()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
