@@ -1,9 +1,10 @@
 """Learning curves of several training runs in one PNG, one run or several seeds per label.
 
-``python -m agents.curves LABEL=RUN_DIR [LABEL=RUN_DIR ...] --output curve.png`` reads each run's
-``evaluations.npz`` (written by ``train.py``: success of the fixed-seed evaluation episodes every
-``--eval-freq`` steps) and plots success rate against training steps, with the scripted expert's rate as a
-reference line.
+``python -m agents.curves LABEL=RUN_DIR [LABEL=RUN_DIR ...] --output curve.png [--track tower]`` reads each
+run's ``evaluations.npz`` (written by ``train.py``: success of the fixed-seed evaluation episodes every
+``--eval-freq`` steps; with ``--track tower`` its whole builds, ``evaluations_tower.npz``, which the YAML's
+``chain_eval`` adds, also after each DAgger round) and plots success rate against training steps, with the
+scripted expert's rate as a reference line.
 
 * ``LABEL=RUN_DIR``, one run: its curve, each evaluation with its 95% Wilson interval as a band
   (:func:`agents.stats.wilson_interval`, the interval of the evaluation tables too).
@@ -23,22 +24,33 @@ from pathlib import Path
 import numpy as np
 
 from agents.io import atomic_write
-from agents.runs import EVALUATIONS, evaluations_file, read_evaluations
+from agents.runs import evaluations_file, read_evaluations
 from agents.stats import DEFAULT_REPS, seed_curve_band
 from jenga_gym.extras import exits_on_missing_extra
 
 __all__ = ["load_curve", "expand_runs", "curves_figure", "main"]
 
 _GLOB_CHARS = set("*?[")
+# The periodic evaluation's tracks: single blocks, and chained ones (whole builds; chains of blocks).
+TRACKS = ("single", "tower", "chain")
+_TITLES = {"single": "JengaTower-v0, single-block placement", "tower": "JengaTower-v0, whole 54-block builds",
+           "chain": "JengaTower-v0, chained blocks"}
 
 
-def load_curve(run: str | Path) -> tuple[np.ndarray, np.ndarray]:
-    """(timesteps (n,), successes (n, episodes)) of a run folder (or its ``evaluations.npz``)."""
+def load_curve(run: str | Path, track: str = "single") -> tuple[np.ndarray, np.ndarray]:
+    """(timesteps (n,), successes (n, episodes)) of a run folder (or its evaluation file).
+
+    :param track: ``"single"`` (``evaluations.npz``, single blocks) or a chained track, ``"tower"`` (whole
+        builds, ``evaluations_tower.npz``) or ``"chain"``
+    """
+    if track not in TRACKS:
+        raise ValueError(f"track must be one of {list(TRACKS)}, got {track!r}")
     path = Path(run)
-    path = evaluations_file(path) if path.is_dir() else path
+    path = evaluations_file(path, track) if path.is_dir() else path
     if not path.is_file():
-        raise FileNotFoundError(f"no {EVALUATIONS} at {str(run)!r}: give a run folder of train.py")
-    steps, successes = read_evaluations(path.parent)
+        raise FileNotFoundError(f"no {evaluations_file(Path(), track).name} at {str(run)!r}: give a run folder of "
+                                f"train.py{'' if track == 'single' else ' whose YAML has chain_eval'}")
+    steps, successes = read_evaluations(path.parent, track)
     return np.asarray(steps), np.asarray(successes)
 
 
@@ -106,7 +118,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--output", required=True, help="PNG to write")
     parser.add_argument("--expert-rate", type=float, default=1.0,
                         help="the scripted expert's success rate, drawn as a line (default 1.0; <0: none)")
-    parser.add_argument("--title", default="JengaTower-v0, single-block placement")
+    parser.add_argument("--track", choices=TRACKS, default="single",
+                        help="which periodic evaluation: single blocks (default), whole builds (tower: "
+                             "evaluations_tower.npz, written with the YAML's chain_eval) or chains")
+    parser.add_argument("--title", help="the figure's title (default: the track's)")
     parser.add_argument("--reps", type=int, default=DEFAULT_REPS,
                         help=f"bootstrap resamples of a multi-seed band (default {DEFAULT_REPS})")
     args = parser.parse_args(argv)
@@ -120,11 +135,12 @@ def main(argv: list[str] | None = None) -> int:
         if label in groups:
             parser.error(f"label {label!r} given twice: list all its runs in one LABEL=RUN1,RUN2")
         try:
-            groups[label] = [load_curve(run) for run in expand_runs(spec)]
+            groups[label] = [load_curve(run, args.track) for run in expand_runs(spec)]
         except (FileNotFoundError, ValueError) as exc:
             parser.error(str(exc))
     try:
-        fig = curves_figure(groups, args.expert_rate if args.expert_rate >= 0 else None, args.title, args.reps)
+        fig = curves_figure(groups, args.expert_rate if args.expert_rate >= 0 else None,
+                            args.title or _TITLES[args.track], args.reps)
     except ValueError as exc:  # e.g. seeds evaluated at steps that share no range
         parser.error(str(exc))
     out = Path(args.output)

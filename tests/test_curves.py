@@ -88,3 +88,21 @@ def test_seeds_without_a_common_range_of_steps_are_a_usage_error(tmp_path, capsy
     with pytest.raises(SystemExit) as exit_info:
         main([f"A={early},{late}", "--output", str(tmp_path / "x.png")])
     assert exit_info.value.code == 2 and "no common range of steps" in capsys.readouterr().err
+
+
+def test_the_tower_track_reads_the_whole_builds(tmp_path, capsys):
+    run = _run(tmp_path / "sac" / "Env_1", [0.9, 0.9, 0.9])  # single blocks
+    builds = np.array([[1.0, 0.0, 0.0, 0.0], [1.0, 1.0, 0.0, 0.0], [1.0, 1.0, 1.0, 0.0]])
+    np.savez(run / "evaluations_tower.npz", timesteps=STEPS, successes=builds)
+    steps, successes = load_curve(run, "tower")
+    np.testing.assert_array_equal(steps, STEPS)
+    np.testing.assert_array_equal(successes, builds)
+    out = tmp_path / "towers.png"
+    assert main([f"DAgger={run}", "--track", "tower", "--output", str(out)]) == 0
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    bare = _run(tmp_path / "sac" / "Env_2", [0.5, 0.5, 0.5])
+    with pytest.raises(SystemExit) as exit_info:
+        main([f"A={bare}", "--track", "tower", "--output", str(tmp_path / "x.png")])
+    assert exit_info.value.code == 2 and "no evaluations_tower.npz at" in capsys.readouterr().err
+    with pytest.raises(ValueError, match="track must be one of"):
+        load_curve(run, "towers")
