@@ -126,8 +126,9 @@ class SuccessEval(BaseCallback):
         steps, successes, blocks = self.tracks[track]
         steps.append(int(self.num_timesteps))
         successes.append([float(r.success) for r in results])
-        blocks.append([1.0] * sum(r.blocks_placed for r in results)
-                      + [0.0] * sum(r.blocks_to_place - r.blocks_placed for r in results))
+        # Episode by episode, each its placed blocks then the ones it did not place: a build's count survives.
+        blocks.append([outcome for r in results
+                       for outcome in [1.0] * r.blocks_placed + [0.0] * (r.blocks_to_place - r.blocks_placed)])
         write_evaluations(self.run, steps, successes, track, blocks)
         return float(np.mean(blocks[-1]))
 

@@ -154,7 +154,9 @@ def read_evaluations(run: Path, track: str = "single") -> tuple[list[int], list[
 
 
 def read_block_outcomes(run: Path, track: str) -> list[list[float]]:
-    """Whether each attempted block of a chained track's evaluations was placed (1) or not (0)."""
+    """Whether each attempted block of a chained track's evaluations was placed (1) or not (0): per evaluation,
+    episode after episode, each episode's placed blocks first (runs before 2026-12-18 wrote all the placed
+    blocks of an evaluation first, so only the evaluation's total is theirs)."""
     path = evaluations_file(run, track)
     if not path.exists():
         return []

@@ -77,7 +77,8 @@ def test_batches_stochastic_calls_and_attributes_go_to_the_model():
     assert lean(fast) is fast and fast.num_timesteps == model.num_timesteps
     observations = _observations(env, n=4)
     batch = {key: np.stack([o[key] for o in observations]) for key in observations[0]}
-    np.testing.assert_array_equal(fast.predict(batch, deterministic=True)[0], model.predict(batch, deterministic=True)[0])
+    expected = model.predict(batch, deterministic=True)[0]
+    np.testing.assert_array_equal(fast.predict(batch, deterministic=True)[0], expected)
     model.set_random_seed(3)
     a = fast.predict(observations[0], deterministic=False)[0]
     model.set_random_seed(3)

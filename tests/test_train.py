@@ -738,6 +738,20 @@ def test_chained_evaluation_tracks_and_selects_on_chaining(tmp_path, monkeypatch
         again.close()
 
 
+def test_chained_block_outcomes_are_kept_episode_by_episode(tmp_path):
+    from types import SimpleNamespace
+
+    import agents.callbacks as callbacks
+
+    evaluator = SimpleNamespace(tracks={"tower": ([], [], [])}, num_timesteps=7, run=tmp_path)
+    results = [SimpleNamespace(success=False, blocks_placed=1, blocks_to_place=3),
+               SimpleNamespace(success=True, blocks_placed=3, blocks_to_place=3)]
+    assert callbacks.SuccessEval._record(evaluator, "tower", results) == pytest.approx(4 / 6)
+    blocks = np.asarray(read_block_outcomes(tmp_path, "tower")[0]).reshape(2, 3)
+    assert blocks.sum(axis=1).tolist() == [1.0, 3.0]  # each build's own count, in order
+    assert read_evaluations(tmp_path, "tower") == ([7], [[0.0, 1.0]])
+
+
 def test_chain_eval_entry_is_checked_before_a_run_folder(tmp_path, capsys):
     hp = _tiny_hyperparams("sac")
     hp["chain_eval"] = {"episodes": 1, "every": 3}
