@@ -18,6 +18,7 @@ from agents.runs import (
     BEST_MODEL,
     model_file,
     read_block_outcomes,
+    read_episode_steps,
     read_evaluations,
     save_model,
     write_evaluations,
@@ -95,7 +96,8 @@ class SuccessEval(BaseCallback):
         self.chain_env = gym.make(env_id, **self.chain_kwargs) if self.chain.episodes else None
         self.tower_env = gym.make(env_id, **{**env_kwargs, **TOWER_KWARGS}) if self.chain.tower_every else None
         self.timesteps, self.success = read_evaluations(run)
-        self.tracks = {track: (*read_evaluations(run, track), read_block_outcomes(run, track))
+        self.tracks = {track: (*read_evaluations(run, track), read_block_outcomes(run, track),
+                               read_episode_steps(run, track))
                        for track in ("chain", "tower")}
         scores = self._scores()
         self.best = max(scores) if scores else -1.0
@@ -123,13 +125,17 @@ class SuccessEval(BaseCallback):
 
     def _record(self, track: str, results: list) -> float:
         """Append a chained track's results; :return: its share of blocks placed"""
-        steps, successes, blocks = self.tracks[track]
+        steps, successes, blocks, episode_steps = self.tracks[track]
         steps.append(int(self.num_timesteps))
         successes.append([float(r.success) for r in results])
+        # Older runs have no steps for their earlier evaluations: they stay unrecorded rather than misaligned.
+        recorded = len(episode_steps) == len(steps) - 1
+        if recorded:
+            episode_steps.append([int(r.steps) for r in results])
         # Episode by episode, each its placed blocks then the ones it did not place: a build's count survives.
         blocks.append([outcome for r in results
                        for outcome in [1.0] * r.blocks_placed + [0.0] * (r.blocks_to_place - r.blocks_placed)])
-        write_evaluations(self.run, steps, successes, track, blocks)
+        write_evaluations(self.run, steps, successes, track, blocks, episode_steps if recorded else None)
         return float(np.mean(blocks[-1]))
 
     def evaluate(self) -> float:

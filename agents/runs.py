@@ -164,13 +164,26 @@ def read_block_outcomes(run: Path, track: str) -> list[list[float]]:
         return data["blocks"].tolist() if "blocks" in data else data["successes"].tolist()
 
 
+def read_episode_steps(run: Path, track: str) -> list[list[int]]:
+    """The control steps of each episode of a chained track's evaluations (empty: not recorded, as in runs
+    before 2026-12-18)."""
+    path = evaluations_file(run, track)
+    if not path.exists():
+        return []
+    with np.load(path) as data:
+        return data["episode_steps"].tolist() if "episode_steps" in data else []
+
+
 def write_evaluations(run: Path, timesteps: list[int], successes: list[list[float]], track: str = "single",
-                      blocks: list[list[float]] | None = None) -> None:
+                      blocks: list[list[float]] | None = None, episode_steps: list[list[int]] | None = None) -> None:
     """A track's evaluation file: ``timesteps`` (n,), ``successes`` (n, episodes) and, for chained
-    episodes, ``blocks`` (n, blocks attempted): 1 for each block placed."""
+    episodes, ``blocks`` (n, blocks attempted): 1 for each block placed, and ``episode_steps`` (n, episodes):
+    the control steps each episode took."""
     arrays = {"timesteps": np.array(timesteps), "successes": np.array(successes)}
     if blocks is not None:
         arrays["blocks"] = np.array(blocks)
+    if episode_steps is not None:
+        arrays["episode_steps"] = np.array(episode_steps, dtype=np.int64)
 
     def write(tmp: Path) -> None:
         with open(tmp, "wb") as f:  # closed before the rename

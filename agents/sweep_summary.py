@@ -25,6 +25,7 @@ from agents.runs import (
     SWEEP_TIMING,
     TIMING,
     read_block_outcomes,
+    read_episode_steps,
     read_evaluations,
     read_yaml,
     steps_done,
@@ -68,8 +69,14 @@ def _towers(folder: Path, which: int) -> dict[str, Any] | None:
     if not steps:
         return None
     builds, blocks = successes[which], read_block_outcomes(folder, "tower")[which]
-    return {"timesteps": int(steps[which]), "builds": len(builds), "complete": int(sum(builds)),
-            "success": float(np.mean(builds)), "block_rate": float(np.mean(blocks))}
+    towers = {"timesteps": int(steps[which]), "builds": len(builds), "complete": int(sum(builds)),
+              "success": float(np.mean(builds)), "block_rate": float(np.mean(blocks)), "steps_per_block": None}
+    episode_steps = read_episode_steps(folder, "tower")
+    if len(episode_steps) == len(steps):  # recorded since 2026-12-18: the pace of the complete builds
+        complete = [n for n, built in zip(episode_steps[which], builds, strict=True) if built]
+        if complete:
+            towers["steps_per_block"] = float(np.sum(complete)) / (len(complete) * (len(blocks) // len(builds)))
+    return towers
 
 
 def collect_runs(log_folder: str | Path) -> list[dict[str, Any]]:
@@ -186,8 +193,9 @@ def _builds(towers: dict | None, suffix: str = "") -> str:
     if not towers:
         return "-"
     ci = wilson_interval(towers["complete"], towers["builds"])
+    pace = "" if towers.get("steps_per_block") is None else f", {towers['steps_per_block']:.0f} steps per block built"
     return (f"{towers['complete']}/{towers['builds']} complete {_with_ci(towers['success'], ci)}, "
-            f"{towers['block_rate']:.1%} of blocks" + suffix.format(**towers))
+            f"{towers['block_rate']:.1%} of blocks{pace}" + suffix.format(**towers))
 
 
 def _markdown(groups: dict[str, list[dict]], aggregates: dict, reps: int) -> str:

@@ -742,14 +742,24 @@ def test_chained_block_outcomes_are_kept_episode_by_episode(tmp_path):
     from types import SimpleNamespace
 
     import agents.callbacks as callbacks
+    from agents.runs import read_episode_steps
+    from agents.sweep_summary import _towers
 
-    evaluator = SimpleNamespace(tracks={"tower": ([], [], [])}, num_timesteps=7, run=tmp_path)
-    results = [SimpleNamespace(success=False, blocks_placed=1, blocks_to_place=3),
-               SimpleNamespace(success=True, blocks_placed=3, blocks_to_place=3)]
+    evaluator = SimpleNamespace(tracks={"tower": ([], [], [], [])}, num_timesteps=7, run=tmp_path)
+    results = [SimpleNamespace(success=False, blocks_placed=1, blocks_to_place=3, steps=600),
+               SimpleNamespace(success=True, blocks_placed=3, blocks_to_place=3, steps=330)]
     assert callbacks.SuccessEval._record(evaluator, "tower", results) == pytest.approx(4 / 6)
     blocks = np.asarray(read_block_outcomes(tmp_path, "tower")[0]).reshape(2, 3)
     assert blocks.sum(axis=1).tolist() == [1.0, 3.0]  # each build's own count, in order
     assert read_evaluations(tmp_path, "tower") == ([7], [[0.0, 1.0]])
+    assert read_episode_steps(tmp_path, "tower") == [[600, 330]]
+    towers = _towers(tmp_path, -1)
+    assert towers["complete"] == 1 and towers["steps_per_block"] == pytest.approx(110.0)  # 330 steps, 3 blocks
+    # A run whose earlier evaluations had no steps keeps them unrecorded, not misaligned.
+    old = SimpleNamespace(tracks={"tower": ([0], [[1.0, 1.0]], [[1.0] * 6], [])}, num_timesteps=9, run=tmp_path / "o")
+    old.run.mkdir()
+    callbacks.SuccessEval._record(old, "tower", results)
+    assert read_episode_steps(old.run, "tower") == [] and _towers(old.run, -1)["steps_per_block"] is None
 
 
 def test_chain_eval_entry_is_checked_before_a_run_folder(tmp_path, capsys):
