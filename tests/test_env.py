@@ -1015,3 +1015,40 @@ def test_info_says_whether_the_episode_completes_the_tower():
             assert info["completes_tower"] is completes
         finally:
             env.close()
+
+
+@pytest.mark.parametrize("limit", [0, 5])
+def test_a_tower_left_disturbed_ends_the_episode_only_when_asked(limit):
+    """Knock a top block 8 mm along its long axis (nothing beside it there): with end_when_disturbed N the episode
+    ends as a failure after N disturbed steps; by default it runs on toward its time limit, as before."""
+    env = JengaTowerEnv(start_layers=2, end_when_disturbed=limit)
+    obs, info = env.reset(seed=3)
+    assert info["disturbed"] is False
+    scene = env.scene
+    c = scene.world.client
+    top = 5  # the middle block of layer 1 (0-based), under nothing
+    position, quaternion = p.getBasePositionAndOrientation(scene.blocks.bodies[top], physicsClientId=c)
+    axis = np.array(p.getMatrixFromQuaternion(quaternion)).reshape(3, 3)[:, 0]  # its long axis
+    p.resetBasePositionAndOrientation(scene.blocks.bodies[top], np.asarray(position) + 0.008 * axis, quaternion,
+                                      physicsClientId=c)
+    hold = np.zeros(env.action_space.shape, dtype=np.float32)
+    hold[-1] = -1.0
+    steps = 0
+    while steps < 10:
+        obs, _, terminated, truncated, info = env.step(hold)
+        steps += 1
+        assert info["disturbance"] > CRITERIA.disturbance_tolerance
+        if terminated:
+            break
+    if limit:
+        assert terminated and steps == limit and info["disturbed"] and not info["is_success"]
+        assert not info["collapsed"]
+    else:
+        assert not terminated and not truncated and info["disturbed"] is False
+    env.close()
+
+
+def test_end_when_disturbed_is_checked():
+    with pytest.raises(ValueError, match=r"end_when_disturbed must be an int in \[0, 100000\] \(control steps; 0: "
+                                         r"never\), got -1"):
+        JengaTowerEnv(end_when_disturbed=-1)

@@ -145,7 +145,10 @@ class JengaTowerEnv(gym.Env):
 
     **Termination**: all the episode's blocks placed (and, when that completes the 54-block
     tower, the tower standing for 2 s with every block dynamic), or a collapse (a tower block
-    > 20 mm from its slot). **Truncation**: after ``steps_per_block x blocks_per_episode`` steps
+    > 20 mm from its slot), or, with ``end_when_disturbed`` N > 0, the tower disturbed (a tower
+    block > 5 mm from where it stood when the current block was picked) for N steps in a row:
+    the current block cannot then count as placed, and in the project's recordings such a
+    tower never came back (``info["disturbed"]``). **Truncation**: after ``steps_per_block x blocks_per_episode`` steps
     (``gym.make``'s own ``max_episode_steps`` adds a TimeLimit, which can only shorten that).
 
     **Arguments**
@@ -175,6 +178,9 @@ class JengaTowerEnv(gym.Env):
                           (``position``, ``yaw``, ``jitter_xy``, ``jitter_yaw``; m and rad)
     dense_yaw_weight      dense reward lost per rad of yaw error, in [0, 100], default 0.01
     dense_reach_weight    dense reward lost per m of reach, in [0, 100], default 0.5
+    end_when_disturbed    end the episode (a failure) once the tower has stayed disturbed
+                          for this many control steps; default 0: never (it runs to its
+                          time limit, as before)
     ====================  ===========================================================
 
     Every argument but ``arm`` and ``layout`` has a JSON form (a string, a number, a list or a
@@ -204,6 +210,7 @@ class JengaTowerEnv(gym.Env):
         feeder: FeederConfig | dict[str, Any] | None = None,
         dense_yaw_weight: float = 0.01,
         dense_reach_weight: float = 0.5,
+        end_when_disturbed: int = 0,
         spec: ArmSpec | None = None,
     ):
         if spec is not None:
@@ -217,7 +224,7 @@ class JengaTowerEnv(gym.Env):
             self.layout, action_mode=action_mode, blocks_per_episode=blocks_per_episode, start_layers=start_layers,
             reward_type=reward_type, render_mode=render_mode, steps_per_block=steps_per_block,
             render_size=render_size, start_held=start_held, dense_yaw_weight=dense_yaw_weight,
-            dense_reach_weight=dense_reach_weight)
+            dense_reach_weight=dense_reach_weight, end_when_disturbed=end_when_disturbed)
         self.action_mode = action_mode
         self.blocks_per_episode = int(blocks_per_episode)
         self.start_layers = start_layers
@@ -237,8 +244,9 @@ class JengaTowerEnv(gym.Env):
         self.home_q = inverse_kinematics(HOME_TOOL, None, spec=self.arm)
         self.goal_pose = GoalPose(self.arm)
         self.controller = make_controller(action_mode, self.arm, self.goal_pose)
+        self.end_when_disturbed = int(end_when_disturbed)
         self.task = PlacementTask(self.layout, self.criteria, self.blocks_per_episode, reward_type,
-                                  self.dense_yaw_weight, self.dense_reach_weight)
+                                  self.dense_yaw_weight, self.dense_reach_weight, self.end_when_disturbed)
         self.observation_builder = ObservationBuilder()
         self._scale = self.controller.scale
         self.action_space = spaces.Box(-1.0, 1.0, shape=(len(self._scale) + 1,), dtype=np.float32)
@@ -304,7 +312,7 @@ class JengaTowerEnv(gym.Env):
         self._steps += 1
         judged = self._read_and_judge()
         terminated = False
-        if judged["collapsed"]:
+        if judged["collapsed"] or judged["disturbed"]:
             terminated = True
         elif judged["placed"]:
             self.scene.add_to_tower(self.task.block)
@@ -421,6 +429,9 @@ def _checked_arguments(layout: TowerLayout, **kw: Any) -> dict[str, Any]:
         )
     if not is_int_in(kw["steps_per_block"], 1, 100_000):
         raise ValueError(f"steps_per_block must be an int in [1, 100000], got {kw['steps_per_block']!r}")
+    if not is_int_in(kw["end_when_disturbed"], 0, 100_000):
+        raise ValueError(f"end_when_disturbed must be an int in [0, 100000] (control steps; 0: never), got "
+                         f"{kw['end_when_disturbed']!r}")
     size = kw["render_size"]
     if not (len(size) == 2 and all(is_int_in(v, 16, 4096) for v in size)):
         raise ValueError(f"render_size must be (width, height) with ints in [16, 4096], got {size!r}")

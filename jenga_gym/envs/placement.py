@@ -36,8 +36,10 @@ class PlacementTask:
     """
 
     def __init__(self, layout: TowerLayout, criteria: SuccessCriteria, blocks_per_episode: int,
-                 reward_type: str = "sparse", dense_yaw_weight: float = 0.01, dense_reach_weight: float = 0.5):
+                 reward_type: str = "sparse", dense_yaw_weight: float = 0.01, dense_reach_weight: float = 0.5,
+                 end_when_disturbed: int = 0):
         self.layout = layout
+        self.end_when_disturbed = end_when_disturbed
         self.criteria = criteria
         self.blocks_per_episode = blocks_per_episode
         self.reward_type = reward_type
@@ -51,6 +53,7 @@ class PlacementTask:
         self.tower_stood: bool | None = None
         self.slot = -1
         self.block = -1
+        self.disturbed_steps = 0  # consecutive steps the tower has been disturbed beyond the tolerance
 
     # -- the episode's bookkeeping --------------------------------------------------------
     def reset(self, layers_at_start: int) -> int:
@@ -76,6 +79,7 @@ class PlacementTask:
         self.block = block
         self.reference = positions[:block].copy()
         self.unheld_steps = 0
+        self.disturbed_steps = 0
 
     def count_placement(self, errors: dict[str, float]) -> bool:
         """The current block is placed in its slot. :return: whether that was the episode's last"""
@@ -109,6 +113,8 @@ class PlacementTask:
             drift = 0.0
         at_rest = float(np.linalg.norm(state.block_velocity)) < c.rest_speed
         settled = self.unheld_steps >= c.release_steps and at_rest and disturbance <= c.disturbance_tolerance
+        # While the tower stays disturbed the block cannot count as placed (settled needs it undisturbed).
+        self.disturbed_steps = self.disturbed_steps + 1 if disturbance > c.disturbance_tolerance else 0
         within = bool(c.within(xy, z, yaw))
         if state.held == self.block:
             reach = 0.0
@@ -119,6 +125,7 @@ class PlacementTask:
             "placed": within and settled,
             "block_settled": settled,
             "collapsed": drift > c.collapse_distance or disturbance > c.collapse_distance,
+            "disturbed": bool(self.end_when_disturbed) and self.disturbed_steps >= self.end_when_disturbed,
             "errors": {"xy": xy, "z": z, "yaw": yaw},
             "disturbance": disturbance,
             "tower_drift": drift,
@@ -153,6 +160,7 @@ class PlacementTask:
             "disturbance": judged["disturbance"],
             "tower_drift": judged["tower_drift"],
             "collapsed": bool(judged["collapsed"]),
+            "disturbed": bool(judged["disturbed"]),
             "tower_stood": self.tower_stood,
             "start_layers": self.layers_at_start,
             "completes_tower": self.completes_tower,
