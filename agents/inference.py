@@ -1,9 +1,10 @@
 """A trained model's deterministic action for one observation, without SB3's per-call overhead.
 
 ``model.predict`` deep-copies the observation dict, checks each entry for a batch dimension, switches the
-policy's training mode and builds its tensors under ``no_grad``; for the small networks here that costs more
-than the network itself (about 1.6 ms a step, as much as a physics step). Every evaluation, DAgger round and
-recording that a model drives pays it once per step. :class:`LeanPredictor` does the same arithmetic (the
+policy's training mode and builds its tensors under ``no_grad``, and SAC's actor builds its action distribution
+only to take its mode; for the small networks here that is half the call (0.84 ms against 0.39 ms on this path
+for the shipped SAC clone, ``bench/policy_build.py``). Every evaluation, DAgger round and recording that a model
+drives pays it once per step. :class:`LeanPredictor` does the same arithmetic (the
 policy's own ``_predict`` and its own action unscaling) with only what one observation needs, under
 ``torch.inference_mode``: its actions are bit-identical to ``model.predict(obs, deterministic=True)``
 (tested), and anything else (a batch, a stochastic call) goes to ``model.predict`` unchanged.
@@ -25,11 +26,8 @@ class LeanPredictor:
     """
 
     def __init__(self, model):
-        import torch  # loaded with SB3 by now
-
         self.model = model
         policy = model.policy
-        self._torch = torch
         self._policy = policy
         space = policy.observation_space
         self._shapes = ({key: sub.shape for key, sub in space.spaces.items()} if hasattr(space, "spaces")
@@ -45,10 +43,14 @@ class LeanPredictor:
     def _squashed_gaussian_mode(self, obs):
         # SAC's and TQC's actor: the mode of its tanh-squashed Gaussian is tanh(mean), which the policy
         # reaches only after building the distribution object (a third of its call); the same tensors here.
+        import torch  # loaded with SB3 by now (kept off the instance, which then pickles)
+
         actor = self._policy.actor
-        return self._torch.tanh(actor.mu(actor.latent_pi(actor.extract_features(obs, actor.features_extractor))))
+        return torch.tanh(actor.mu(actor.latent_pi(actor.extract_features(obs, actor.features_extractor))))
 
     def __getattr__(self, name: str):
+        if name == "model":  # not set yet (e.g. while unpickling): no recursion
+            raise AttributeError(name)
         return getattr(self.model, name)
 
     def _single(self, observation) -> bool:
@@ -62,7 +64,9 @@ class LeanPredictor:
         """As ``model.predict``; the fast path serves one observation with ``deterministic=True``."""
         if not deterministic or state is not None or not self._single(observation):
             return self.model.predict(observation, state, episode_start, deterministic)
-        torch, policy = self._torch, self._policy
+        import torch
+
+        policy = self._policy
         if policy.training:  # as predict does first; set_training_mode walks every module, so only when needed
             policy.set_training_mode(False)
         with torch.inference_mode():

@@ -85,3 +85,14 @@ def test_batches_stochastic_calls_and_attributes_go_to_the_model():
     np.testing.assert_array_equal(a, model.predict(observations[0], deterministic=False)[0])
     assert lean(ScriptedExpert.for_env(env)).__class__ is ScriptedExpert  # not a model: unchanged
     env.close()
+
+
+def test_it_pickles_with_its_model():
+    import pickle
+
+    env = gym.make("JengaTower-v0")
+    model = load_policy(str(MODELS / "bc_sac_JengaTower-v0.zip"), env)
+    obs, _ = env.reset(seed=1)
+    again = pickle.loads(pickle.dumps(lean(model)))
+    np.testing.assert_array_equal(again.predict(obs, deterministic=True)[0], model.predict(obs, deterministic=True)[0])
+    env.close()
