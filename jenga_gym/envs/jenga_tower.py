@@ -147,8 +147,9 @@ class JengaTowerEnv(gym.Env):
     tower, the tower standing for 2 s with every block dynamic), or a collapse (a tower block
     > 20 mm from its slot), or, with ``end_when_disturbed`` N > 0, the tower disturbed (a tower
     block > 5 mm from where it stood when the current block was picked) for N steps in a row:
-    the current block cannot then count as placed, and in the project's recordings such a
-    tower never came back (``info["disturbed"]``). **Truncation**: after ``steps_per_block x blocks_per_episode`` steps
+    the current block cannot then count as placed, and in the project's recordings no tower
+    disturbed for 96 steps or more came back (``info["disturbed"]``).
+    **Truncation**: after ``steps_per_block x blocks_per_episode`` steps
     (``gym.make``'s own ``max_episode_steps`` adds a TimeLimit, which can only shorten that).
 
     **Arguments**
