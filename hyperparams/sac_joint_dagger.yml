@@ -6,7 +6,7 @@
 # for 40 epochs. No RL steps: the online steps are the DAgger rounds' learner steps. The clone is evaluated
 # at step 0 and the policy after each round, each time on 50 single blocks and 20 whole builds (chain_eval).
 # Measured 2026-12-18 (results/sweeps/sac_joint_dagger), whole builds clone -> round 0 -> round 1: seed 0
-# 3/20 -> 17/20 -> 10/20, seed 1 14/20 -> 1/20 -> 15/20; 70 and 81 min beside another run.
+# 3/20 -> 17/20 -> 10/20, seed 1 14/20 -> 1/20 -> 15/20, seed 2 0/20 -> 4/20 -> 2/20; 64-81 min per seed.
 JengaTower-v0:
   n_timesteps: 0
   env_kwargs: {action_mode: joint, blocks_per_episode: 1, start_layers: random, reward_type: sparse}
