@@ -6,7 +6,8 @@ What every learned evaluation, DAgger round and recording pays per step is the e
 ``predict``. Each round builds the 54-block tower from an empty table three times on the same reset seed
 (S + round), in an order rotated from round to round: with the scripted expert; with the model through
 SB3's ``model.predict``; and with it through :func:`agents.inference.lean`, the one-observation path every
-rollout of the project uses. The wall time of a build counts the policy and the env (not the reset).
+rollout of the project uses. Each build is :func:`agents.rollout.run_episode`, its wall time the policy's and
+the env's.
 Printed: wall seconds per build, each model build's ratio to the expert's build of the same round (the aim
 of issue 18 is <= 1.2x for the lean path), the mean time of one predict call, and whether the two model
 builds took the same steps and placed the same blocks (they must: the lean path's actions are
@@ -30,36 +31,33 @@ with quiet_stdout():
     import jenga_gym  # registers JengaTower-v0
     from agents.inference import lean
     from agents.policies import algo_of_model, load_policy
+    from agents.rollout import run_episode
     from agents.scripted import ScriptedExpert
 
 AIM_RATIO = 1.2  # issue 18: a model's whole build within 1.2x the expert's wall time
 
 
-class _SB3Predict:
-    """The model behind SB3's own ``predict`` (no lean path)."""
+class _Timed:
+    """A policy whose ``predict`` calls are timed; it has no SB3 ``policy`` of its own, so
+    :func:`agents.rollout.run_episode` leaves it as it is (no lean path added)."""
 
-    def __init__(self, model):
-        self.model = model
+    def __init__(self, predict):
+        self._predict, self.seconds = predict, 0.0
 
     def predict(self, obs, deterministic=True):
-        return self.model.predict(obs, deterministic=deterministic)
+        start = time.perf_counter()
+        out = self._predict(obs, deterministic=True)
+        self.seconds += time.perf_counter() - start
+        return out
 
 
-def build(env, policy, seed: int) -> dict:
-    """One whole build; wall time of the policy and the env, and of the policy alone."""
-    obs, info = env.reset(seed=seed)
-    steps, predict_s = 0, 0.0
-    start = time.perf_counter()
-    while True:
-        t = time.perf_counter()
-        action, _ = policy.predict(obs, deterministic=True)
-        predict_s += time.perf_counter() - t
-        obs, _, terminated, truncated, info = env.step(action)
-        steps += 1
-        if terminated or truncated:
-            break
-    return {"wall": time.perf_counter() - start, "steps": steps, "predict_ms": 1e3 * predict_s / steps,
-            "placed": int(info["blocks_placed"]), "built": bool(info["is_success"])}
+def build(env, predict, seed: int) -> dict:
+    """One whole build (:func:`agents.rollout.run_episode`; its wall time includes the empty table's ~1 ms
+    reset), and the mean time of one ``predict`` call."""
+    timed = _Timed(predict)
+    result = run_episode(timed, env, seed, None)
+    return {"wall": result.wall_time, "steps": result.steps, "predict_ms": 1e3 * timed.seconds / result.steps,
+            "placed": result.blocks_placed, "built": result.success}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -78,7 +76,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"model {Path(args.model).name} ({algo_of_model(args.model)}, {mode} mode); load avg {load_avg()}")
     env = gym.make(jenga_gym.ENV_ID, action_mode=mode, blocks_per_episode=54, start_layers=0)
     model = load_policy(args.model, env)
-    policies = {"expert": ScriptedExpert.for_env(env), "model.predict": _SB3Predict(model), "lean": lean(model)}
+    policies = {"expert": ScriptedExpert.for_env(env).predict, "model.predict": model.predict,
+                "lean": lean(model).predict}
     names = list(policies)
     rows: dict[str, list[dict]] = {name: [] for name in names}
     for r in range(args.builds):
