@@ -2,7 +2,7 @@
 
 ``model.predict`` deep-copies the observation dict, checks each entry for a batch dimension, switches the
 policy's training mode and builds its tensors under ``no_grad``, and SAC's actor builds its action distribution
-only to take its mode; for the small networks here that is half the call (0.84 ms against 0.39 ms on this path
+only to take its mode; for the small networks here that is half the call (0.71 ms against 0.36 ms on this path
 for the shipped SAC clone, ``bench/policy_build.py``). Every evaluation, DAgger round and recording that a model
 drives pays it once per step. :class:`LeanPredictor` does the same arithmetic (the
 policy's own ``_predict`` and its own action unscaling) with only what one observation needs, under
