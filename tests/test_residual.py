@@ -1,0 +1,105 @@
+"""agents.residual: a residual at zero is its base, the suction stays the base's, bad input is refused."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import jenga_gym  # noqa: F401
+from agents.residual import ResidualEnv, ResidualPolicy, combine
+from agents.scripted import ScriptedExpert
+
+
+def test_combine_adds_the_scaled_residual_to_the_motion_and_keeps_the_suction():
+    base = np.array([0.2, -0.9, 0.0, 0.5, 1.0], dtype=np.float32)
+    got = combine(base, np.array([1.0, -1.0, 0.4, -1.0]), 0.5)
+    np.testing.assert_allclose(got, [0.7, -1.0, 0.2, 0.0, 1.0])  # clipped at -1, suction as the base's
+    assert got.dtype == np.float32
+    assert combine(base, np.ones(4), 2.0)[-1] == 1.0 and combine(-base, np.ones(4), 2.0)[-1] == -1.0
+
+
+@pytest.mark.parametrize("mode", ["cartesian", "joint"])
+def test_a_zero_residual_replays_the_base_episode(mode):
+    kw = dict(action_mode=mode, blocks_per_episode=1, start_layers=3)
+    plain = gym.make("JengaTower-v0", **kw)
+    expert = ScriptedExpert.for_env(plain.unwrapped)
+    obs, _ = plain.reset(seed=11)
+    wrapped = ResidualEnv(gym.make("JengaTower-v0", **kw), ScriptedExpert.for_env(plain.unwrapped), scale=0.5)
+    assert wrapped.action_space.shape == (plain.action_space.shape[0] - 1,)
+    wobs, _ = wrapped.reset(seed=11)
+    for _ in range(40):
+        action = expert.predict(obs)[0]
+        obs, reward, terminated, truncated, _ = plain.step(action)
+        wobs, wreward, wterminated, wtruncated, info = wrapped.step(np.zeros(wrapped.action_space.shape))
+        np.testing.assert_array_equal(info["action"], action)
+        np.testing.assert_array_equal(wobs["observation"], obs["observation"])
+        assert (wreward, wterminated, wtruncated) == (reward, terminated, truncated)
+
+
+def test_a_residual_moves_the_tool_the_base_alone_would_not():
+    env = ResidualEnv(gym.make("JengaTower-v0", blocks_per_episode=1, start_layers=0), _Still(), scale=0.5)
+    obs, _ = env.reset(seed=0)
+    start = obs["observation"].copy()
+    _, _, _, _, info = env.step(np.array([0.0, 0.0, 1.0, 0.0]))
+    np.testing.assert_allclose(info["action"], [0.0, 0.0, 0.5, 0.0, -1.0])
+    obs, _, _, _, _ = env.step(np.zeros(4))
+    target_z = slice(*_field("target_tool_position"))
+    assert obs["observation"][target_z][2] == pytest.approx(start[target_z][2] + 0.5 * 0.015, abs=1e-6)
+
+
+def test_the_policy_is_the_base_plus_the_scaled_residual():
+    class Fixed:
+        def __init__(self, action):
+            self.action = np.asarray(action, dtype=np.float32)
+
+        def predict(self, observation, state=None, episode_start=None, deterministic=True):
+            return self.action, state
+
+    policy = ResidualPolicy(Fixed([0.1, 0.2, 0.3, 0.4, -1.0]), Fixed([1.0, 0.0, -1.0, 0.0]), scale=0.25)
+    action, _ = policy.predict({"observation": np.zeros(3)})
+    np.testing.assert_allclose(action, [0.35, 0.2, 0.05, 0.4, -1.0], rtol=1e-6)
+
+
+@pytest.mark.parametrize("scale", [0.0, -0.5, 2.5, float("nan")])
+def test_a_bad_scale_is_refused_with_its_range(scale):
+    with pytest.raises(ValueError, match=r"scale must be in \(0, 2\]"):
+        ResidualEnv(gym.make("JengaTower-v0"), _Still(), scale=scale)
+
+
+@pytest.mark.parametrize("residual", [np.full(4, np.nan), np.zeros(5)])
+def test_a_bad_residual_is_refused(residual):
+    env = ResidualEnv(gym.make("JengaTower-v0"), _Still())
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="the residual must be 4 finite numbers"):
+        env.step(residual)
+
+
+def test_a_zeroed_sac_actor_acts_as_its_base():
+    pytest.importorskip("stable_baselines3")
+    from stable_baselines3 import SAC
+
+    from agents.residual import zero_residual_actor
+
+    env = ResidualEnv(gym.make("JengaTower-v0", blocks_per_episode=1, start_layers=2), _Still(), scale=0.5)
+    model = SAC("MultiInputPolicy", env, buffer_size=10, learning_starts=0, seed=0, device="cpu")
+    zero_residual_actor(model, log_std=-2.0)
+    obs, _ = env.reset(seed=3)
+    np.testing.assert_array_equal(model.predict(obs, deterministic=True)[0], np.zeros(4))
+    noisy = np.array([model.predict(obs, deterministic=False)[0] for _ in range(200)])
+    assert 0.05 < noisy.std() < 0.25  # about tanh of N(0, e^-2): exploration of the chosen width
+    np.testing.assert_array_equal(ResidualPolicy(_Still(), model, 0.5).predict(obs)[0], _Still.ACTION)
+
+
+class _Still:
+    """A base that holds the tool where it is with the vacuum off."""
+
+    ACTION = np.array([0.0, 0.0, 0.0, 0.0, -1.0], dtype=np.float32)
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        return self.ACTION.copy(), state
+
+
+def _field(name):
+    from jenga_gym.envs.jenga_tower import OBSERVATION_SLICES
+
+    s = OBSERVATION_SLICES[name]
+    return s.start, s.stop
