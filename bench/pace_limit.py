@@ -10,8 +10,15 @@ really costs time (clearing the tower, the suction contact, the block settling),
 it: it is a floor, not a target. The pick heading of the tool is chosen per block to make the cycle
 shortest (the cup holds the block at any heading; the block's half-turn symmetry folds q5 into range).
 
+The cartesian action mode has a second floor of its own: an action moves the tool target at most 15 mm
+along each axis and turns it 0.15 rad per control step (``ACTION_SCALES``), so a straight leg takes at least
+its largest per-axis distance over that step (the Chebyshev distance). Its bound takes the same cycle, each
+leg a straight line at the action limit (through the tower if need be), each leg at least as long as the
+servos allow.
+
 The expert's pace is measured in the same run: the scripted expert building ``--blocks`` blocks in cartesian
-mode (default a whole tower from layer 0).
+mode (default a whole tower from layer 0), with its steps per block in each of its phases (``Phase``) and
+the share of them at the action limit.
 
 Run: ``python bench/pace_limit.py [--blocks 54] [--seed 0]``.
 """
@@ -26,11 +33,12 @@ import sys
 import common  # also puts the checkout on sys.path
 import numpy as np
 
+from jenga_gym.envs.controllers import ACTION_SCALES
 from jenga_gym.envs.jenga_tower import (
     HOME_TOOL,  # m: where an episode starts
     JengaTowerEnv,
 )
-from jenga_gym.kinematics import ArmSpec, inverse_kinematics
+from jenga_gym.kinematics import ArmSpec, forward_kinematics, inverse_kinematics
 from jenga_gym.sim.arm import Arm
 from jenga_gym.sim.scene import FeederConfig
 from jenga_gym.tower import TowerLayout
@@ -77,8 +85,48 @@ def cycle_bounds(spec: ArmSpec, layout: TowerLayout, feeder: FeederConfig) -> li
     return bounds
 
 
-def expert_pace(blocks: int, seed: int) -> tuple[int, int]:
-    """The scripted expert building ``blocks`` blocks from layer 0 (cartesian): (control steps, blocks placed)."""
+def cartesian_cycle_steps(spec: ArmSpec, layout: TowerLayout, feeder: FeederConfig) -> np.ndarray:
+    """The cartesian action mode's floor of control steps of each block's cycle, in build order: each leg
+    (the last release point, or home, to the pick point; the pick point to the slot) a straight line at the
+    action limit (its Chebyshev distance over the per-step scales, the tool's turn included), and never
+    shorter than the servo-limited leg of :func:`cycle_bounds`; plus a step each to grasp and to release."""
+    scale = ACTION_SCALES["cartesian"]
+    v_max = np.asarray(spec.velocity_limits)
+    block_height = layout.block.height
+    pick = np.array([*feeder.position, block_height])
+    feeder_yaw = math.atan2(feeder.position[1], feeder.position[0])
+    q_pick = inverse_kinematics(np.broadcast_to(pick, (len(HEADINGS), 3)), yaw=HEADINGS, spec=spec)
+    here_q = np.broadcast_to(inverse_kinematics(HOME_TOOL, yaw=0.0, spec=spec), (len(HEADINGS), 5))
+
+    def action_steps(q_from: np.ndarray, q_to: np.ndarray) -> np.ndarray:
+        (p_from, yaw_from), (p_to, yaw_to) = (_tool_pose(q, spec) for q in (q_from, q_to))
+        turn = np.abs((yaw_to - yaw_from + np.pi) % (2 * np.pi) - np.pi)
+        chebyshev = np.maximum(np.max(np.abs(p_to - p_from) / scale[:3], axis=-1), turn / scale[3])
+        servo = leg_time(q_from, q_to, v_max, MAX_ACCELERATION) * CONTROL_HZ
+        return np.ceil(np.maximum(chebyshev, servo))
+
+    steps = []
+    for layer in range(layout.n_layers):
+        for index in range(layout.blocks_per_layer):
+            position, slot_yaw = layout.slot_pose(layer, index)
+            place_yaw = slot_yaw - feeder_yaw + HEADINGS
+            q_place = inverse_kinematics(np.broadcast_to(position, (len(HEADINGS), 3)), yaw=place_yaw, spec=spec)
+            cycle = action_steps(here_q, q_pick) + action_steps(q_pick, q_place) + 2
+            best = int(np.argmin(cycle))
+            steps.append(float(cycle[best]))
+            here_q = np.broadcast_to(q_place[best], (len(HEADINGS), 5))
+    return np.asarray(steps)
+
+
+def _tool_pose(q: np.ndarray, spec: ArmSpec) -> tuple[np.ndarray, np.ndarray]:
+    """Tool positions (..., 3) (m) and headings (...,) (rad) of joint configurations (..., 5)."""
+    frames = forward_kinematics(q, spec=spec)
+    return frames[..., :3, 3], np.arctan2(frames[..., 1, 0], frames[..., 0, 0])
+
+
+def expert_pace(blocks: int, seed: int) -> tuple[int, int, dict[str, tuple[int, int]]]:
+    """The scripted expert building ``blocks`` blocks from layer 0 (cartesian): (control steps, blocks placed,
+    {phase: (steps, steps with a motion entry of the action at +-1)})."""
     import gymnasium as gym
 
     import jenga_gym  # noqa: F401  (registers the environment)
@@ -88,11 +136,15 @@ def expert_pace(blocks: int, seed: int) -> tuple[int, int]:
     try:
         expert = ScriptedExpert.for_env(env)
         obs, info = env.reset(seed=seed)
-        steps, done = 0, False
+        steps, done, phases = 0, False, {}
         while not done:
-            obs, _, terminated, truncated, info = env.step(expert.predict(obs)[0])
+            action = expert.predict(obs)[0]
+            seen = phases.setdefault(expert.phases[0].value, [0, 0])
+            seen[0] += 1
+            seen[1] += int(np.max(np.abs(action[:-1])) >= 0.999)
+            obs, _, terminated, truncated, info = env.step(action)
             steps, done = steps + 1, terminated or truncated
-        return steps, int(info["blocks_placed"])
+        return steps, int(info["blocks_placed"]), {k: (v[0], v[1]) for k, v in phases.items()}
     finally:
         env.close()
 
@@ -112,11 +164,20 @@ def main(argv: list[str] | None = None) -> int:
     print(f"  {bounds.mean():.2f} s on average ({bounds.min():.2f}-{bounds.max():.2f} s), "
           f"{steps_bound.mean():.1f} control steps at {CONTROL_HZ:.0f} Hz ({steps_bound.min():.0f}-"
           f"{steps_bound.max():.0f}); the whole tower {steps_bound.sum():.0f} steps")
+    cartesian = cartesian_cycle_steps(ArmSpec(), TowerLayout(), FeederConfig())
+    print(f"cartesian action mode's floor per block (at most {ACTION_SCALES['cartesian'][0] * 1000:.0f} mm per axis "
+          f"and {ACTION_SCALES['cartesian'][3]} rad per step, straight legs): {cartesian.mean():.1f} control steps "
+          f"on average ({cartesian.min():.0f}-{cartesian.max():.0f}); the whole tower {cartesian.sum():.0f} steps")
     first = int(args.blocks)
-    steps, placed = expert_pace(first, args.seed)
+    steps, placed, phases = expert_pace(first, args.seed)
     floor = steps_bound[:first].sum()
     print(f"scripted expert, {first} blocks from layer 0 (seed {args.seed}): {steps} steps for {placed} placed, "
-          f"{steps / max(placed, 1):.1f} per block; {steps / floor:.2f}x the floor of those blocks ({floor:.0f})")
+          f"{steps / max(placed, 1):.1f} per block; {steps / floor:.2f}x the servo floor of those blocks "
+          f"({floor:.0f}), "
+          f"{steps / cartesian[:first].sum():.2f}x the cartesian one ({cartesian[:first].sum():.0f})")
+    print("  its steps per block by phase (share with an action entry at the limit):")
+    for name, (n, at_limit) in sorted(phases.items(), key=lambda item: -item[1][0]):
+        print(f"    {name:12s} {n / max(placed, 1):6.1f}  ({at_limit / n:.0%})")
     print(f"  a policy 25% faster than the expert: {0.75 * steps / max(placed, 1):.1f} steps per block; half: "
           f"{0.5 * steps / max(placed, 1):.1f}")
     return 0

@@ -36,3 +36,13 @@ def test_the_floor_of_every_block_is_positive_and_the_slowest_joint_sets_a_leg()
     # Faster servos lower the floor.
     fast = ArmSpec(velocity_limits=(4.0, 4.0, 4.0, 6.0, 6.0))
     assert np.mean(pace_limit.cycle_bounds(fast, TowerLayout(), FeederConfig())) < bounds.mean()
+
+
+def test_the_cartesian_floor_is_at_least_the_servo_floor_and_grows_with_a_smaller_action_step(monkeypatch):
+    args = (ArmSpec(), TowerLayout(), FeederConfig())
+    cartesian = pace_limit.cartesian_cycle_steps(*args)
+    servo = np.ceil(np.asarray(pace_limit.cycle_bounds(*args)) * pace_limit.CONTROL_HZ) + 2
+    assert cartesian.shape == (54,) and np.all(cartesian >= servo - 1)  # per leg rounding: at most 1 step apart
+    assert cartesian.mean() > servo.mean()  # 15 mm per axis per step binds before the servos do
+    monkeypatch.setitem(pace_limit.ACTION_SCALES, "cartesian", pace_limit.ACTION_SCALES["cartesian"] / 2)
+    assert pace_limit.cartesian_cycle_steps(*args).mean() > 1.8 * cartesian.mean()
