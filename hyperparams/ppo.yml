@@ -12,3 +12,18 @@ JengaTower-v0:
   learning_rate: 0.0003
   ent_coef: 0.0
   policy_kwargs: {net_arch: [256, 256]}
+
+# The task ladder's PPO baseline on the dense reward of JengaPlace: on-policy, cheap per step (no
+# gradient step per env step), so its 30-minute budget is more steps than the off-policy runs'.
+JengaPlaceDense-v0:
+  n_timesteps: 300000
+  n_envs: 2
+  policy: MultiInputPolicy
+  n_steps: 1024
+  batch_size: 256
+  n_epochs: 10
+  gamma: 0.98
+  gae_lambda: 0.95
+  learning_rate: 0.0003
+  ent_coef: 0.0
+  policy_kwargs: {net_arch: [256, 256]}

@@ -20,3 +20,18 @@ JengaTower-v0:
   buffer_size: 1000  # no online steps: the replay buffer is never filled
   batch_size: 256
   policy_kwargs: {net_arch: [256, 256, 256], features_extractor_class: agents.features.JengaFeatures}
+
+# The task ladder's from-scratch SAC + HER baseline on JengaPlace (the block starts in the cup above its
+# slot), with tqc.yml's ladder settings: 50 000 steps, about 30 minutes here.
+JengaPlace-v0:
+  n_timesteps: 50000
+  policy: MultiInputPolicy
+  buffer_size: 300000
+  batch_size: 256
+  gamma: 0.95
+  tau: 0.05
+  learning_rate: 0.001
+  learning_starts: 1000
+  replay_buffer_class: HerReplayBuffer
+  replay_buffer_kwargs: {n_sampled_goal: 4, goal_selection_strategy: future}
+  policy_kwargs: {net_arch: [256, 256, 256]}

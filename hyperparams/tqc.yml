@@ -12,3 +12,23 @@ JengaTower-v0:
   replay_buffer_class: HerReplayBuffer
   replay_buffer_kwargs: {n_sampled_goal: 4, goal_selection_strategy: future}
   policy_kwargs: {net_arch: [256, 256, 256], n_critics: 2}
+
+# The task ladder's from-scratch baselines (jenga_gym/registration.py): TQC + HER on the sparse reward, as
+# rl-zoo runs panda-gym, at a size this 2-core CPU trains at about 30 steps per second: 3 x 256 units and
+# batches of 256 (rl-zoo's panda entries: 3 x 512, batch 2048). 50 000 steps is the ladder's budget of
+# about 30 minutes per run. The ids carry their own environment arguments, so the entries have none
+# (python -m rl_zoo3.train --algo tqc --env JengaPlace-v0 --gym-packages jenga_gym -conf hyperparams/tqc.yml).
+JengaPlace-v0: &ladder_tqc
+  n_timesteps: 50000
+  policy: MultiInputPolicy
+  buffer_size: 300000
+  batch_size: 256
+  gamma: 0.95
+  tau: 0.05
+  learning_rate: 0.001
+  learning_starts: 1000
+  replay_buffer_class: HerReplayBuffer
+  replay_buffer_kwargs: {n_sampled_goal: 4, goal_selection_strategy: future}
+  policy_kwargs: {net_arch: [256, 256, 256], n_critics: 2}
+JengaPickAndPlace-v0: *ladder_tqc
+JengaLayer-v0: *ladder_tqc

@@ -773,3 +773,16 @@ def test_chain_eval_entry_is_checked_before_a_run_folder(tmp_path, capsys):
         train_from_argv(_args("sac", tmp_path, _write_yaml(tmp_path / "bad.yml", hp), 60))
     assert "chain_eval.towers must be an int in [1, 1000], got 0" in capsys.readouterr().err
     assert not (tmp_path / "sac").exists() or not list((tmp_path / "sac").iterdir())
+
+
+def test_every_shipped_entry_names_a_registered_id_and_makes_a_config():
+    # rl-zoo's layout: one file per algorithm, one entry per environment id (the ladder's included).
+    seen = set()
+    for path in sorted((REPO / "hyperparams").glob("*.yml")):
+        algo = path.stem.split("_")[0]
+        for env_id in yaml.safe_load(path.read_text()):
+            assert env_id in jenga_gym.ENV_IDS, f"{path.name}: {env_id!r} is not a registered id"
+            config = _config("--algo", algo, "--env", env_id, "-conf", str(path))
+            assert config.env_id == env_id and config.algo == algo
+            seen.add(env_id)
+    assert {"JengaPlace-v0", "JengaPickAndPlace-v0", "JengaLayer-v0", "JengaPlaceDense-v0"} <= seen
