@@ -3,14 +3,14 @@
 Four tasks of growing length, each with a ``Joints`` variant (joint-delta actions instead of cartesian)
 and a ``Dense`` one (the dense reward instead of the sparse), as ``Jenga{Task}{Joints}{Dense}-v0``:
 
-==================  ===============================================================  ===========
-task                an episode                                                       blocks
-==================  ===============================================================  ===========
-``Place``           the block starts in the cup 2-6 cm above its slot (``start_held=1``)  1
-``PickAndPlace``    one block from the feeder onto a tower of random height          1
-``Layer``           a whole layer (three blocks in a row) from a random start layer     3
-``Build``           the whole tower from an empty table                              54
-==================  ===============================================================  ===========
+================  ====================================================================  ======
+task              an episode                                                            blocks
+================  ====================================================================  ======
+``Place``         the block starts in the cup 2-6 cm above its slot (``start_held=1``)  1
+``PickAndPlace``  one block from the feeder onto a tower of random height               1
+``Layer``         a whole layer (three blocks in a row) from a random start layer       3
+``Build``         the whole tower from an empty table                                   54
+================  ====================================================================  ======
 
 ``JengaTower-v0``, the id of the shipped models, is ``JengaPickAndPlace-v0`` by another name: the
 environment with all its defaults. Every id takes the environment's keyword arguments over its own
@@ -24,7 +24,7 @@ __all__ = ["ENV_ID", "TASKS", "CONTROLS", "REWARDS", "ENV_IDS", "env_kwargs_of",
 ENV_ID = "JengaTower-v0"  # the environment with every default (the shipped models' id)
 _ENTRY_POINT = "jenga_gym.envs.jenga_tower:JengaTowerEnv"
 
-# name -> the environment's arguments of that task
+#: Each task's environment arguments, by its name in the ids.
 TASKS: dict[str, dict] = {
     "Place": {"blocks_per_episode": 1, "start_layers": "random", "start_held": 1.0},
     "PickAndPlace": {"blocks_per_episode": 1, "start_layers": "random", "start_held": 0.0},
@@ -41,7 +41,8 @@ _LADDER: dict[str, dict] = {
     for reward, reward_kwargs in REWARDS.items()
 }
 _IDS: dict[str, dict] = {ENV_ID: {}, **_LADDER}
-ENV_IDS: tuple[str, ...] = tuple(_IDS)  # JengaTower-v0 first, then the ladder task by task
+#: Every registered id: ``JengaTower-v0`` first, then the ladder, task by task.
+ENV_IDS: tuple[str, ...] = tuple(_IDS)
 
 
 def env_kwargs_of(env_id: str) -> dict:
