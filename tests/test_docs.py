@@ -11,8 +11,8 @@ pytest.importorskip("myst_parser")
 pytest.importorskip("furo")
 
 DOCS = Path(__file__).resolve().parent.parent / "docs"
-PAGES = ("index", "getting_started", "environment", "ladder", "training", "report_errata", "physics", "benchmarks",
-         "api")
+PAGES = ("index", "getting_started", "environment", "ladder", "expert", "training", "results", "arm", "report_errata",
+         "simulation", "physics", "ray", "speed", "benchmarks", "development", "api")
 
 
 def test_the_site_builds_without_a_warning(tmp_path):
