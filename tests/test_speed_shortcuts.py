@@ -66,7 +66,8 @@ def test_new_physics_flags_default_and_presets():
         assert cfg.dynamic_layers is None and cfg.free_air_iterations is None
 
 
-@pytest.mark.parametrize("name", ["free_air_cup_collision", "sleep_resting_blocks", "keep_world", "sleeping"])
+@pytest.mark.parametrize("name", ["free_air_cup_collision", "sleep_resting_blocks", "keep_world", "sleeping",
+                                  "release_wakes_tower"])
 @pytest.mark.parametrize("value", [1, 0, "yes", None])
 def test_new_physics_flags_must_be_bools(name, value):
     with pytest.raises(ValueError, match=name):
@@ -320,3 +321,90 @@ def test_frozen_block_poses_are_the_simulators():
             assert tuple(positions[i]) == pos and tuple(quats[i]) == quat
     finally:
         scene.close()
+
+
+# --------------------------------------------------------------------------- waking the top only
+
+
+def _released_on_a_tall_tower(physics: PhysicsConfig, before_release=None):
+    """A scene with 30 blocks built (layers 0-9), a block carried over the tower and let go 2 mm above
+    the first slot of layer 10 (``before_release(scene)`` called just before): the scene after the release
+    step, the block, and the blocks frozen before it."""
+    scene = JengaScene(physics=physics)
+    rng = np.random.default_rng(0)
+    scene.reset(rng, 30, HOME)
+    b = scene.present_block(rng)
+    top = scene.blocks.poses()[0][b] + [0, 0, H / 2]
+    _drive(scene, top + [0, 0, 0.04], False)
+    _drive(scene, top + [0, 0, -0.004], True, steps=60, stop_when_held=True)
+    slot, _ = TowerLayout().slot_pose(10, 0)
+    _drive(scene, slot + [0, 0, 0.06], True)
+    _drive(scene, slot + [0, 0, 0.002], True)
+    frozen = set(scene.blocks.frozen)
+    assert frozen and scene.suction.held == b
+    if before_release is not None:
+        before_release(scene)
+    scene.step(scene.arm.goal, False)  # let go
+    return scene, b, frozen
+
+
+def test_a_release_with_the_flag_off_keeps_the_frozen_layers_frozen_while_nothing_moves_on_them():
+    scene, b, frozen = _released_on_a_tall_tower(PhysicsConfig(release_wakes_tower=False))
+    try:
+        assert frozen <= scene.blocks.frozen  # the release woke only the dynamic layers
+        for _ in range(40):
+            scene.step(scene.arm.goal, False)
+        assert frozen <= scene.blocks.frozen and not scene.settling  # it settled without waking them
+    finally:
+        scene.close()
+    unfrozen = []
+
+    def spy(scene):
+        original = scene.blocks.unfreeze_all
+        scene.blocks.unfreeze_all = lambda: (unfrozen.append(len(scene.blocks.frozen)), original())
+
+    scene, _, frozen = _released_on_a_tall_tower(PhysicsConfig(), spy)
+    try:
+        assert unfrozen == [len(frozen)]  # the default: the release made the whole tower dynamic
+    finally:
+        scene.close()
+
+
+def test_motion_on_the_frozen_part_wakes_the_whole_tower():
+    knocked = []
+
+    def knock(scene):
+        # A block of the lowest dynamic layer (the one resting on the frozen part) knocked at 0.5 m/s: friction
+        # stops it within the step, 6 mm on.
+        positions, _ = scene.blocks.poses()
+        frozen_top = max(positions[i, 2] for i in scene.blocks.frozen)
+        resting_on_it = [i for i in range(30)
+                         if i not in scene.blocks.frozen and positions[i, 2] < frozen_top + 1.5 * H]
+        assert resting_on_it
+        knocked.append(resting_on_it[0])
+        scene.blocks.wake(resting_on_it[:1])
+        p.resetBaseVelocity(scene.blocks.bodies[resting_on_it[0]], [0.5, 0.0, 0.0], [0, 0, 0],
+                            physicsClientId=scene.world.client)
+
+    scene, _, _ = _released_on_a_tall_tower(PhysicsConfig(release_wakes_tower=False), knock)
+    try:
+        assert knocked and not scene.blocks.frozen and scene.settling  # every block dynamic again
+    finally:
+        scene.close()
+
+
+def test_an_expert_build_with_the_flag_off_places_what_the_default_places():
+    outcomes = []
+    for flag in (True, False):
+        env = gym.make("JengaTower-v0", blocks_per_episode=9, start_layers=10,
+                       physics=PhysicsConfig(release_wakes_tower=flag))
+        try:
+            expert = ScriptedExpert.for_env(env.unwrapped)
+            obs, info = env.reset(seed=5)
+            terminated = truncated = False
+            while not (terminated or truncated):
+                obs, _, terminated, truncated, info = env.step(expert.predict(obs)[0])
+            outcomes.append((info["blocks_placed"], info["is_success"], info["collapsed"]))
+        finally:
+            env.close()
+    assert outcomes[0] == outcomes[1] == (9, True, False)

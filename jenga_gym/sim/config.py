@@ -52,6 +52,13 @@ class PhysicsConfig:
         ~1-4 ms instead of ~12-18 ms. ``False`` builds a fresh world at every reset, with Bullet's
         default tree broadphase (also deterministic; its episodes differ from a kept world's in
         the solver's order of contacts, so in the last bits and then chaotically, not in quality).
+    :param release_wakes_tower: a suction change (a release, a grasp) makes the whole tower dynamic and
+        awake until every block rests. ``False`` wakes only the blocks left dynamic (the top
+        ``dynamic_layers`` layers) and keeps the frozen ones frozen, unless a guard trips: any
+        dynamic block resting on the frozen part (or lower than its top) moving faster than 5 mm/s
+        makes the whole tower dynamic at once. The stand test of a finished tower always runs with
+        every block dynamic. Opt-in while its outcomes are checked against ``"full"``; ``True`` is
+        the measured default.
     :param sleeping: let resting blocks fall asleep (Bullet deactivation); contact wakes them.
     :param gravity: (m/s^2)
     """
@@ -66,6 +73,7 @@ class PhysicsConfig:
     sleep_resting_blocks: bool = True
     keep_world: bool = True
     sleeping: bool = True
+    release_wakes_tower: bool = True
     gravity: float = 9.81
 
     def __post_init__(self) -> None:
@@ -85,7 +93,7 @@ class PhysicsConfig:
         if self.free_air_iterations is not None and not is_int_in(self.free_air_iterations, 1, 500):
             raise ValueError(
                 f"free_air_iterations must be None or an int in [1, 500], got {self.free_air_iterations!r}")
-        for name in ("free_air_cup_collision", "sleep_resting_blocks", "keep_world", "sleeping"):
+        for name in ("free_air_cup_collision", "sleep_resting_blocks", "keep_world", "sleeping", "release_wakes_tower"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")
         if self.sleep_resting_blocks and not self.sleeping:

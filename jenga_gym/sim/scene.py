@@ -26,6 +26,11 @@ _SETTLE_TIME = 0.05  # s of physics letting a pre-built tower's contacts form
 # m around a held block inside which another body brings back the full solver iterations:
 # more than a control step's travel at full speed (0.36 m/s x 1/24 s = 15 mm).
 _FREE_AIR_MARGIN = 0.02
+# With release_wakes_tower off, a dynamic block on the frozen part moving faster than this (m/s; the success
+# definition's rest speed), or this far (m) from where it was at the release, wakes the whole tower: a knock
+# that stops within one control step still shows as a shift.
+_GUARD_SPEED = 0.005
+_GUARD_SHIFT = 0.0005
 
 
 @dataclass(frozen=True)
@@ -126,6 +131,7 @@ class JengaScene:
         self.suction = Suction(self.arm, self.blocks)
         self.settling = False
         self.tower_blocks: set[int] = set()  # placed blocks: the only ones ever frozen
+        self._guard_start = np.zeros((0, 3))  # block positions at the last top-only wake
 
     # -- episode set-up -------------------------------------------------------------------
     def reset(self, rng: np.random.Generator, built_blocks: int, arm_q: np.ndarray) -> None:
@@ -224,7 +230,10 @@ class JengaScene:
         """One control step: new servo goal and vacuum command, then the physics steps."""
         self.arm.set_goal(q_goal)
         if self.suction.set(suction_on):
-            self._wake_tower()
+            if self.physics.release_wakes_tower or not self.blocks.frozen:
+                self._wake_tower()
+            else:
+                self._wake_top()
         cfg = self.physics
         self._choose_solver_iterations()
         arm, world, suction = self.arm, self.world, self.suction
@@ -238,10 +247,36 @@ class JengaScene:
                     if touched in self.blocks.frozen:
                         self._wake_tower()  # a frozen block cannot be held: the whole tower joins in
                     suction.attach(touched)
-        if self.settling and self.all_at_rest():
+        if self.settling and self.blocks.frozen and self._guard_tripped():
+            self._wake_tower()  # simulated whole from the next step on, before its rest is judged
+        elif self.settling and self.all_at_rest():
             self.settling = False
             self._freeze_settled()
             self._sleep_resting()
+
+    def _wake_top(self) -> None:
+        """Wake the dynamic blocks only (``PhysicsConfig.release_wakes_tower`` off); the frozen part
+        stays frozen while :meth:`_guard_tripped` finds nothing moving on it."""
+        self.blocks.wake([i for i in range(len(self.blocks)) if i not in self.blocks.frozen])
+        self.settling = True
+        self._guard_start = self.blocks.poses()[0]
+
+    def _guard_tripped(self) -> bool:
+        """Whether a dynamic block resting on the frozen part of the tower, or lower than its top, moves
+        faster than ``_GUARD_SPEED`` or has shifted ``_GUARD_SHIFT`` since the release: then the frozen
+        blocks may be moving too, and must be simulated."""
+        frozen = self.blocks.frozen
+        positions, _ = self.blocks.poses()
+        frozen_top = max(positions[i, 2] for i in frozen)
+        watched = [i for i in range(len(positions))
+                   if i not in frozen and i != self.suction.held
+                   and positions[i, 2] < frozen_top + 1.5 * self.layout.block.height]
+        if not watched:
+            return False
+        v, _ = self.blocks.velocities(watched)
+        start = self._guard_start
+        shift = [np.linalg.norm(positions[i] - start[i]) if i < len(start) else np.inf for i in watched]
+        return bool(np.any(np.linalg.norm(v, axis=1) > _GUARD_SPEED) or max(shift) > _GUARD_SHIFT)
 
     def _choose_solver_iterations(self) -> None:
         """Fewer solver iterations, and no cup-block contact, while the held block is in free air.
