@@ -1,7 +1,10 @@
 """Benchmark: the whole 54-block build by the scripted expert, against panda-gym's PandaPickAndPlace-v3.
 
-``python bench/whole_build.py [--builds N] [--seed S] [--presets fast[,full,...]] [--panda-steps M]
+``python bench/whole_build.py [--builds N] [--seed S] [--presets fast[,fast-top,full,...]] [--panda-steps M]
 [--fresh-world] [--skip-panda]``
+
+``fast-top`` is ``fast`` with ``PhysicsConfig.release_wakes_tower=False`` (a release wakes only the dynamic
+top layers; opt-in while its outcomes are checked).
 
 Each round builds the tower once from an empty table per physics preset
 (``gym.make("JengaTower-v0", blocks_per_episode=54, start_layers=0, physics=preset)``, cartesian,
@@ -75,6 +78,13 @@ def build(env, expert: ScriptedExpert, seed: int) -> dict[str, float]:
             "wall": in_step, "placed": info["blocks_placed"], "built": bool(info["is_success"])}
 
 
+def physics_of(name: str) -> PhysicsConfig:
+    """A preset of :meth:`PhysicsConfig.preset`, or ``fast-top``."""
+    if name == "fast-top":
+        return dataclasses.replace(PhysicsConfig.preset("fast"), release_wakes_tower=False)
+    return PhysicsConfig.preset(name)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--builds", type=int, default=3, help="rounds: builds per preset (default 3)")
@@ -87,7 +97,7 @@ def main(argv: list[str] | None = None) -> int:
     presets = [name.strip() for name in args.presets.split(",") if name.strip()]
     for name in presets:
         try:
-            PhysicsConfig.preset(name)
+            physics_of(name)
         except ValueError as err:
             ap.error(str(err))
     if args.builds < 1 or args.panda_steps < 1:
@@ -98,7 +108,7 @@ def main(argv: list[str] | None = None) -> int:
         print("panda_gym not importable (pip install -e '.[bench]'): no baseline")
     with quiet_stdout():
         envs = {name: gym.make(ENV_ID, blocks_per_episode=54, start_layers=0,
-                               physics=dataclasses.replace(PhysicsConfig.preset(name), keep_world=not args.fresh_world))
+                               physics=dataclasses.replace(physics_of(name), keep_world=not args.fresh_world))
                 for name in presets}
         panda = gym.make("PandaPickAndPlace-v3", control_type="ee") if use_panda else None
     if panda is not None:
