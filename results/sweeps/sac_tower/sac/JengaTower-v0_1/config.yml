@@ -50,4 +50,4 @@ demos: *id001
 pretrain_epochs: 40
 eval_episodes: 200
 command: train.py --algo sac --env JengaTower-v0 --seed 0 -f logs/sweeps/sac_tower
-  --run-id 1 --no-progress -conf hyperparams/sac_tower.yml --final-eval-episodes 0
+  --run-id 1 --no-progress -conf hyperparams/sac.yml --final-eval-episodes 0

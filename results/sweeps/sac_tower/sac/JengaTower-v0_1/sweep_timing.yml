@@ -1,6 +1,6 @@
-wall_seconds: 886.5
+wall_seconds: 753.9
 sessions:
-- started: '2026-12-15T08:18:39+00:00'
+- started: '2026-12-18T16:44:30+00:00'
   action: started
-  wall_seconds: 886.5
+  wall_seconds: 753.9
   returncode: 0

@@ -1,2 +1,2 @@
-wall_seconds: 437.4
+wall_seconds: 355.1
 what: recording (if the dataset was missing), replay-buffer seeding and cloning

@@ -1,2 +1,2 @@
-wall_seconds: 423.6
+wall_seconds: 375.5
 what: recording (if the dataset was missing), replay-buffer seeding and cloning

@@ -1,6 +1,6 @@
-wall_seconds: 879.0
+wall_seconds: 756.7
 sessions:
-- started: '2026-12-15T08:50:36+00:00'
+- started: '2026-12-18T17:09:26+00:00'
   action: started
-  wall_seconds: 879.0
+  wall_seconds: 756.7
   returncode: 0
