@@ -47,4 +47,4 @@ seed: 0
 demos: *id001
 pretrain_epochs: 40
 eval_episodes: 20
-command: train.py --algo td3 --eval-freq 5000 --no-progress
+command: train.py --algo td3 --no-progress

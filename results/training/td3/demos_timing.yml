@@ -1,2 +1,2 @@
-wall_seconds: 211.3
+wall_seconds: 773.0
 what: recording (if the dataset was missing), replay-buffer seeding and cloning

@@ -1,3 +1,3 @@
 num_timesteps: 20000
-steps_per_second: 22.3
-wall_seconds_this_session: 897.1
+steps_per_second: 19.2
+wall_seconds_this_session: 1039.6
