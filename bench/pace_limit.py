@@ -62,27 +62,32 @@ def leg_time(q_from: np.ndarray, q_to: np.ndarray, v_max: np.ndarray, a_max: flo
     return rest_to_rest_time(q_to - q_from, v_max, a_max).max(axis=-1)
 
 
-def cycle_bounds(spec: ArmSpec, layout: TowerLayout, feeder: FeederConfig) -> list[float]:
-    """The lower bound (s) of each block's cycle, in build order (layer by layer, slot by slot)."""
-    v_max = np.asarray(spec.velocity_limits)
-    block_height = layout.block.height
-    pick = np.array([*feeder.position, block_height])  # the cup on the top face of the block on the table
+def _cheapest_cycles(spec: ArmSpec, layout: TowerLayout, feeder: FeederConfig, leg) -> list[float]:
+    """Each block's cycle in build order (from where the last block was released, or home, to the feeder's
+    block, then to its slot), at the pick heading that makes ``leg(q_from, q_to)`` (the cost of a move
+    between joint configurations (..., 5)) summed over the two legs least."""
+    pick = np.array([*feeder.position, layout.block.height])  # the cup on the top face of the block on the table
     feeder_yaw = math.atan2(feeder.position[1], feeder.position[0])  # the block's long axis points at the base
     q_pick = inverse_kinematics(np.broadcast_to(pick, (len(HEADINGS), 3)), yaw=HEADINGS, spec=spec)
     here = np.broadcast_to(inverse_kinematics(HOME_TOOL, yaw=0.0, spec=spec), (len(HEADINGS), 5))
-    bounds = []
+    costs = []
     for layer in range(layout.n_layers):
         for index in range(layout.blocks_per_layer):
             position, slot_yaw = layout.slot_pose(layer, index)
             # The cup keeps the block's heading relative to the tool: the tool turns by what the block must.
             place_yaw = slot_yaw - feeder_yaw + HEADINGS
             q_place = inverse_kinematics(np.broadcast_to(position, (len(HEADINGS), 3)), yaw=place_yaw, spec=spec)
-            times = (leg_time(here, q_pick, v_max, MAX_ACCELERATION) + leg_time(q_pick, q_place, v_max,
-                                                                                 MAX_ACCELERATION))
-            best = int(np.argmin(times))
-            bounds.append(float(times[best]))
+            cycle = leg(here, q_pick) + leg(q_pick, q_place)
+            best = int(np.argmin(cycle))
+            costs.append(float(cycle[best]))
             here = np.broadcast_to(q_place[best], (len(HEADINGS), 5))
-    return bounds
+    return costs
+
+
+def cycle_bounds(spec: ArmSpec, layout: TowerLayout, feeder: FeederConfig) -> list[float]:
+    """The lower bound (s) of each block's cycle, in build order (layer by layer, slot by slot)."""
+    v_max = np.asarray(spec.velocity_limits)
+    return _cheapest_cycles(spec, layout, feeder, lambda a, b: leg_time(a, b, v_max, MAX_ACCELERATION))
 
 
 def cartesian_cycle_steps(spec: ArmSpec, layout: TowerLayout, feeder: FeederConfig) -> np.ndarray:
@@ -92,11 +97,6 @@ def cartesian_cycle_steps(spec: ArmSpec, layout: TowerLayout, feeder: FeederConf
     shorter than the servo-limited leg of :func:`cycle_bounds`; plus a step each to grasp and to release."""
     scale = ACTION_SCALES["cartesian"]
     v_max = np.asarray(spec.velocity_limits)
-    block_height = layout.block.height
-    pick = np.array([*feeder.position, block_height])
-    feeder_yaw = math.atan2(feeder.position[1], feeder.position[0])
-    q_pick = inverse_kinematics(np.broadcast_to(pick, (len(HEADINGS), 3)), yaw=HEADINGS, spec=spec)
-    here_q = np.broadcast_to(inverse_kinematics(HOME_TOOL, yaw=0.0, spec=spec), (len(HEADINGS), 5))
 
     def action_steps(q_from: np.ndarray, q_to: np.ndarray) -> np.ndarray:
         (p_from, yaw_from), (p_to, yaw_to) = (_tool_pose(q, spec) for q in (q_from, q_to))
@@ -105,17 +105,7 @@ def cartesian_cycle_steps(spec: ArmSpec, layout: TowerLayout, feeder: FeederConf
         servo = leg_time(q_from, q_to, v_max, MAX_ACCELERATION) * CONTROL_HZ
         return np.ceil(np.maximum(chebyshev, servo))
 
-    steps = []
-    for layer in range(layout.n_layers):
-        for index in range(layout.blocks_per_layer):
-            position, slot_yaw = layout.slot_pose(layer, index)
-            place_yaw = slot_yaw - feeder_yaw + HEADINGS
-            q_place = inverse_kinematics(np.broadcast_to(position, (len(HEADINGS), 3)), yaw=place_yaw, spec=spec)
-            cycle = action_steps(here_q, q_pick) + action_steps(q_pick, q_place) + 2
-            best = int(np.argmin(cycle))
-            steps.append(float(cycle[best]))
-            here_q = np.broadcast_to(q_place[best], (len(HEADINGS), 5))
-    return np.asarray(steps)
+    return np.asarray(_cheapest_cycles(spec, layout, feeder, action_steps)) + 2
 
 
 def _tool_pose(q: np.ndarray, spec: ArmSpec) -> tuple[np.ndarray, np.ndarray]:

@@ -34,10 +34,10 @@ def _drive(scene, target, suction, steps=150, stop_when_held=False):
             return
 
 
-def _picked_scene(physics: PhysicsConfig):
+def _picked_scene(physics: PhysicsConfig, built: int = 0):
     scene = JengaScene(physics=physics)
     rng = np.random.default_rng(0)
-    scene.reset(rng, 0, HOME)
+    scene.reset(rng, built, HOME)
     b = scene.present_block(rng)
     top = scene.blocks.poses()[0][b] + [0, 0, H / 2]
     _drive(scene, top + [0, 0, 0.04], False)
@@ -330,13 +330,7 @@ def _released_on_a_tall_tower(physics: PhysicsConfig, before_release=None):
     """A scene with 30 blocks built (layers 0-9), a block carried over the tower and let go 2 mm above
     the first slot of layer 10 (``before_release(scene)`` called just before): the scene after the release
     step, the block, and the blocks frozen before it."""
-    scene = JengaScene(physics=physics)
-    rng = np.random.default_rng(0)
-    scene.reset(rng, 30, HOME)
-    b = scene.present_block(rng)
-    top = scene.blocks.poses()[0][b] + [0, 0, H / 2]
-    _drive(scene, top + [0, 0, 0.04], False)
-    _drive(scene, top + [0, 0, -0.004], True, steps=60, stop_when_held=True)
+    scene, b, _ = _picked_scene(physics, built=30)
     slot, _ = TowerLayout().slot_pose(10, 0)
     _drive(scene, slot + [0, 0, 0.06], True)
     _drive(scene, slot + [0, 0, 0.002], True)
