@@ -346,9 +346,14 @@ def test_a_release_with_the_flag_off_keeps_the_frozen_layers_frozen_while_nothin
     scene, b, frozen = _released_on_a_tall_tower(PhysicsConfig(release_wakes_tower=False))
     try:
         assert frozen <= scene.blocks.frozen  # the release woke only the dynamic layers
+        scene._wake_top()  # still settling, say, when the feeder presents the next block: it is no knock
+        scene.present_block(np.random.default_rng(1))
+        unfrozen = []
+        original = scene.blocks.unfreeze_all
+        scene.blocks.unfreeze_all = lambda: (unfrozen.append(True), original())
         for _ in range(40):
             scene.step(scene.arm.goal, False)
-        assert frozen <= scene.blocks.frozen and not scene.settling  # it settled without waking them
+        assert not unfrozen and frozen <= scene.blocks.frozen and not scene.settling  # settled, none woken
     finally:
         scene.close()
     unfrozen = []

@@ -262,14 +262,19 @@ class JengaScene:
         self._guard_start = self.blocks.poses()[0]
 
     def _guard_tripped(self) -> bool:
-        """Whether a dynamic block resting on the frozen part of the tower, or lower than its top, moves
-        faster than ``_GUARD_SPEED`` or has shifted ``_GUARD_SHIFT`` since the release: then the frozen
-        blocks may be moving too, and must be simulated."""
+        """Whether a dynamic block by the tower resting on its frozen part, or lower than its top, moves
+        faster than ``_GUARD_SPEED`` or has shifted ``_GUARD_SHIFT`` since the release (a block new since
+        then counts as shifted): then the frozen blocks may be moving too, and must be simulated."""
         frozen = self.blocks.frozen
         positions, _ = self.blocks.poses()
         frozen_top = max(positions[i, 2] for i in frozen)
+        # Over the tower's footprint (by a block's length: a block falling beside it counts), not the feeder's.
+        x0, x1, y0, y1 = self.layout.footprint()
+        reach = self.layout.block.length
+        over = ((positions[:, 0] > x0 - reach) & (positions[:, 0] < x1 + reach)
+                & (positions[:, 1] > y0 - reach) & (positions[:, 1] < y1 + reach))
         watched = [i for i in range(len(positions))
-                   if i not in frozen and i != self.suction.held
+                   if over[i] and i not in frozen and i != self.suction.held
                    and positions[i, 2] < frozen_top + 1.5 * self.layout.block.height]
         if not watched:
             return False
