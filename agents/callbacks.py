@@ -73,7 +73,8 @@ class SuccessEval(BaseCallback):
     start), appended to the run's evaluation files (:func:`agents.runs.evaluations_file`) and
     logged (``eval/success_rate``, ``eval/chain_block_rate``, ``eval/tower_success``); the model
     is saved as ``best_model.zip`` when its selection score is the best so far: the chained
-    episodes' share of blocks placed when ``chain`` has episodes, else the single-block success.
+    episodes' share of blocks placed when ``chain`` has episodes, else the single-block success
+    (with no single-block episodes, the whole builds' share of blocks placed, else 0).
     A resumed run's curves go on from the saved ones.
 
     :param run: the run folder
@@ -144,11 +145,15 @@ class SuccessEval(BaseCallback):
         rate = [float(r.success) for r in results]
         self.timesteps.append(int(self.num_timesteps))
         self.success.append(rate)
-        mean = float(np.mean(rate))
-        self.logger.record("eval/success_rate", mean)
-        line = f"[eval] {self.num_timesteps} steps: success {mean:.0%} over {self.eval_episodes} episodes"
+        line = f"[eval] {self.num_timesteps} steps: "
+        score = None  # eval_episodes 0: the selection score comes from the chained track, if any
+        if rate:
+            score = float(np.mean(rate))
+            self.logger.record("eval/success_rate", score)
+            line += f"success {score:.0%} over {self.eval_episodes} episodes"
+        else:
+            line += "no single-block episodes"
         write_evaluations(self.run, self.timesteps, self.success)
-        score = mean
         if self.chain_env is not None:
             chained = self._episodes(self.chain_env, self.chain_kwargs, self.first_seed + CHAIN_SEED_OFFSET,
                                      self.chain.episodes)
@@ -160,11 +165,13 @@ class SuccessEval(BaseCallback):
             builds = self._episodes(self.tower_env, TOWER_KWARGS, self.first_seed + TOWER_SEED_OFFSET + k,
                                     self.chain.towers)
             placed = self._record("tower", builds)
+            score = placed if score is None else score
             towers = float(np.mean([b.success for b in builds]))
             self.logger.record("eval/tower_success", towers)
             line += (f"; whole builds: {sum(b.success for b in builds)}/{len(builds)} complete, {placed:.0%} of "
                      f"blocks placed")
         print(line, flush=True)
+        score = 0.0 if score is None else score
         if score >= self.best:  # ties go to the later, longer-trained model
             self.best = score
             save_model(self.model, self.run / BEST_MODEL, with_buffer=False)

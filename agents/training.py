@@ -580,11 +580,16 @@ class Experiment:
         from agents.plots import plot_learning_curve  # matplotlib: only once a run has a curve
 
         name = self.run_folder.parent.name.upper()
-        curves = {f"{name}, single block": read_evaluations(self.run_folder)}
+        curves = {}
+        steps, successes = read_evaluations(self.run_folder)
+        if steps and all(successes):  # eval_episodes 0: evaluations with no episode have no curve
+            curves[f"{name}, single block"] = (steps, successes)
         for track, label in (("chain", "chained episodes, blocks placed"), ("tower", "whole builds, blocks placed")):
             steps, _ = read_evaluations(self.run_folder, track)
             if steps:
                 curves[f"{name}, {label}"] = (steps, read_block_outcomes(self.run_folder, track))
+        if not curves:
+            return
         title = f"{self.config.env_id}, periodic evaluation" if len(curves) > 1 else None
         fig = plot_learning_curve({k: (np.asarray(t), np.asarray(s)) for k, (t, s) in curves.items()},
                                   **({"title": title} if title else {}))

@@ -786,3 +786,13 @@ def test_every_shipped_entry_names_a_registered_id_and_makes_a_config():
             assert config.env_id == env_id and config.algo == algo
             seen.add(env_id)
     assert {"JengaPlace-v0", "JengaPickAndPlace-v0", "JengaLayer-v0", "JengaPlaceDense-v0"} <= seen
+
+
+def test_a_run_without_evaluation_episodes_draws_no_empty_curve(yamls, tmp_path):
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)  # a mean over no episode would warn
+        run = train_from_argv([*_args("sac", tmp_path, yamls["sac"], 0)[:-2], "--eval-episodes", "0",
+                               "--env-kwargs", "start_layers:17"])
+    assert (run / f"{ENV}.zip").is_file() and not (run / "learning_curve.png").exists()
