@@ -16,7 +16,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from agents.cli import EnvKwargsAction
+from agents.cli import EnvKwargsAction, signals_interrupt
 from agents.distributed import RayConnectionError, TaskError, add_ray_argument
 from agents.recording import DEFAULT_OUTPUT, Recording, demo_settings, record_demos
 from jenga_gym.extras import exits_on_missing_extra
@@ -65,10 +65,15 @@ def record_from_argv(argv: list[str] | None = None) -> Recording:
     if args.max_attempts is not None and args.max_attempts < args.episodes:
         parser.error(f"--max-attempts must be >= --episodes, got {args.max_attempts}")
     try:
-        rec = record_demos(args.episodes, args.env_kwargs, action_mode=args.action_mode, only_success=not args.all,
-                           path_or_id=args.output, progress=not args.no_progress, root=args.root,
-                           max_attempts=args.max_attempts, overwrite=args.overwrite, ray_address=args.ray_address,
-                           dataset_id=args.dataset_id, **demo_settings(args))
+        # A kill by PID (a sweep being stopped) ends the recording as Ctrl-C does: its Ray runtime shut down,
+        # nothing written.
+        with signals_interrupt():
+            rec = record_demos(args.episodes, args.env_kwargs, action_mode=args.action_mode,
+                               only_success=not args.all, path_or_id=args.output, progress=not args.no_progress,
+                               root=args.root, max_attempts=args.max_attempts, overwrite=args.overwrite,
+                               ray_address=args.ray_address, dataset_id=args.dataset_id, **demo_settings(args))
+    except KeyboardInterrupt:
+        parser.exit(130, "interrupted: nothing was written\n")
     except TaskError as exc:  # an attempt raised on Ray: nothing was written
         parser.exit(1, f"error: {exc}\n")
     except (ValueError, FileExistsError, FileNotFoundError, RuntimeError, RayConnectionError) as exc:

@@ -36,8 +36,8 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import subprocess
 import sys
+import tempfile
 import time
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, replace
@@ -284,12 +284,16 @@ def record_demos_job(job: DemoJob, ray_address: str | None = None) -> dict[str, 
         return {"path": job.path, "action": "present", "wall_seconds": 0.0}
     start = time.perf_counter()
     command = job.command(ray_address)
-    done = subprocess.run(command, cwd=job.cwd, capture_output=True, text=True, stdin=subprocess.DEVNULL)
-    if done.returncode != 0:
-        raise RuntimeError(f"recording the demonstrations {job.path!r} failed (exit {done.returncode}): "
-                           f"{(done.stderr or done.stdout)[-2000:]}")
+    # Supervised, as the runs are: a stopped sweep SIGTERMs the recording, which then shuts its Ray runtime down
+    # (a plain subprocess.run would SIGKILL it and leave Ray's agents behind).
+    with tempfile.TemporaryFile("w+") as log:
+        returncode = run_supervised(command, job.cwd, log)
+        log.seek(0)
+        output = log.read()
+    if returncode != 0:
+        raise RuntimeError(f"recording the demonstrations {job.path!r} failed (exit {returncode}): {output[-2000:]}")
     return {"path": job.path, "action": "recorded", "wall_seconds": round(time.perf_counter() - start, 1),
-            "command": command, "output": done.stdout.strip()[-500:]}
+            "command": command, "output": output.strip()[-500:]}
 
 
 # -- planning --------------------------------------------------------------------------------------

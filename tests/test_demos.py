@@ -463,3 +463,22 @@ def test_dagger_refuses_noise_and_a_missing_model(learner_file, tmp_path, capsys
     with pytest.raises(SystemExit) as exit_info:
         record_from_argv(["--episodes", "1", "--output", str(tmp_path / "b"), "--learner", str(tmp_path / "no.zip")])
     assert exit_info.value.code == 2 and "no.zip" in capsys.readouterr().err
+
+
+def test_a_kill_by_pid_stops_a_recording_as_ctrl_c_does(tmp_path):
+    # A stopped sweep SIGTERMs its recording: the recorder must then end through its own handlers (which shut
+    # a Ray runtime down), with nothing written, not die where it stands.
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    out = tmp_path / "demos"
+    child = subprocess.Popen([sys.executable, "-m", "agents.demos", "--episodes", "200", "--output", str(out),
+                              "--no-progress"], cwd=Path(__file__).resolve().parent.parent,
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(4.0)  # imports, then episodes under way
+    child.send_signal(signal.SIGTERM)
+    _, err = child.communicate(timeout=60)
+    assert child.returncode == 130, err[-2000:]
+    assert "interrupted: nothing was written" in err and not out.exists()
