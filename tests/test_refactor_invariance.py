@@ -6,8 +6,9 @@ into controllers, a task and an observation builder (issue 17). A refactor must 
 a deliberate change of behaviour re-records them with ``python tests/test_refactor_invariance.py --record``
 and says so in its commit. Only the info keys recorded then are hashed, so new keys may be added.
 Re-recorded since: ``expert-joint-last-layer``, when the joint-mode expert learned to rise only as high as
-the arm reaches over the top layers (before, it stopped there for good), and ``model-joint-*``, when the
-shipped joint-mode model was retrained from demonstrations of that expert.
+the arm reaches over the top layers (before, it stopped there for good), ``model-joint-*``, when the
+shipped joint-mode model was retrained from demonstrations of that expert, and ``model-cartesian-*``, when
+the shipped cartesian clone was re-made in a clean clone (its demonstrations recorded afresh).
 """
 
 from __future__ import annotations
