@@ -22,7 +22,7 @@ JengaTower-v0:
   policy_kwargs: {net_arch: [256, 256, 256], features_extractor_class: agents.features.JengaFeatures}
 
 # The task ladder's from-scratch SAC + HER baseline on JengaPlace (the block starts in the cup above its
-# slot), with tqc.yml's ladder settings: 50 000 steps, about 30 minutes here.
+# slot), with tqc.yml's ladder settings: 50 000 steps (not run yet).
 JengaPlace-v0:
   n_timesteps: 50000
   policy: MultiInputPolicy

@@ -14,9 +14,10 @@ JengaTower-v0:
   policy_kwargs: {net_arch: [256, 256, 256], n_critics: 2}
 
 # The task ladder's from-scratch baselines (jenga_gym/registration.py): TQC + HER on the sparse reward, as
-# rl-zoo runs panda-gym, at a size this 2-core CPU trains at about 30 steps per second: 3 x 256 units and
-# batches of 256 (rl-zoo's panda entries: 3 x 512, batch 2048). 50 000 steps is the ladder's budget of
-# about 30 minutes per run. The ids carry their own environment arguments, so the entries have none
+# rl-zoo runs panda-gym, at a size this 2-core CPU can train: 3 x 256 units and batches of 256 (rl-zoo's
+# panda entries: 3 x 512, batch 2048). 50 000 steps per run, planned as 30 minutes; measured on JengaPlace
+# at 15 steps per second with two runs at once, 54 minutes (results/sweeps/tqc_place: 0% at 50 000 steps
+# on 2 seeds). The ids carry their own environment arguments, so the entries have none
 # (python -m rl_zoo3.train --algo tqc --env JengaPlace-v0 --gym-packages jenga_gym -conf hyperparams/tqc.yml).
 JengaPlace-v0: &ladder_tqc
   n_timesteps: 50000
