@@ -471,14 +471,17 @@ def test_a_kill_by_pid_stops_a_recording_as_ctrl_c_does(tmp_path):
     import signal
     import subprocess
     import sys
-    import time
 
     out = tmp_path / "demos"
-    child = subprocess.Popen([sys.executable, "-m", "agents.demos", "--episodes", "200", "--output", str(out),
-                              "--no-progress"], cwd=Path(__file__).resolve().parent.parent,
-                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(4.0)  # imports, then episodes under way
+    child = subprocess.Popen([sys.executable, "-m", "agents.demos", "--episodes", "200", "--output", str(out)],
+                             cwd=Path(__file__).resolve().parent.parent, stdout=subprocess.DEVNULL,
+                             stderr=subprocess.PIPE, text=True)
+    seen = ""
+    while "%" not in seen:  # the progress bar: the recording has started
+        char = child.stderr.read(1)
+        assert char, f"the recorder ended before recording: {seen[-2000:]}"
+        seen += char
     child.send_signal(signal.SIGTERM)
-    _, err = child.communicate(timeout=60)
+    err = seen + child.communicate(timeout=60)[1]
     assert child.returncode == 130, err[-2000:]
     assert "interrupted: nothing was written" in err and not out.exists()

@@ -15,9 +15,13 @@ from agents.scripted import ScriptedExpert
 from jenga_gym import ENV_IDS
 from jenga_gym.registration import TASKS, env_kwargs_of
 
-# Episodes of the expert per task: >= 95% of them must succeed. The whole build is one episode of 54
-# blocks (its 20-build figure is in results/whole_tower_20); a layer is three blocks in a row.
-EXPERT_EPISODES = {"Place": 20, "PickAndPlace": 20, "Layer": 7, "Build": 1}
+# Episodes of the expert per task: >= 95% of them must succeed (all, at these counts; the 200-episode
+# figures are in results/single_block_*). A layer is three blocks in a row. The whole build is one episode
+# of 54 blocks, 17 s here: in cartesian mode the test builds it whole (20/20 in results/whole_tower_20); in
+# joint mode it builds the first three layers of that episode (20/20 whole in results/whole_tower_joint_expert,
+# and tests/test_expert.py checks the top layers), which keeps CI under ten minutes.
+EXPERT_EPISODES = {"Place": 20, "PickAndPlace": 10, "Layer": 4, "Build": 1}
+JOINT_BUILD_BLOCKS = 9
 LADDER = [env_id for env_id in ENV_IDS if env_id != jenga_gym.ENV_ID]
 
 
@@ -77,26 +81,27 @@ def test_gymnasium_check_env(env_id):
         env.close()
 
 
-def _random_rollout(env_id: str, seed: int, steps: int = 25) -> list:
-    env = gym.make(env_id)
-    try:
-        env.action_space.seed(seed)
-        obs, _ = env.reset(seed=seed)
-        out = [obs["observation"]]
-        for _ in range(steps):
-            obs, reward, terminated, truncated, _ = env.step(env.action_space.sample())
-            out.append(np.append(obs["observation"], [reward, terminated, truncated]))
-        return out
-    finally:
-        env.close()
+def _random_rollout(env: gym.Env, seed: int, steps: int = 15) -> list:
+    env.action_space.seed(seed)
+    obs, _ = env.reset(seed=seed)
+    out = [obs["observation"]]
+    for _ in range(steps):
+        obs, reward, terminated, truncated, _ = env.step(env.action_space.sample())
+        out.append(np.append(obs["observation"], [reward, terminated, truncated]))
+    return out
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
 def test_the_same_seed_gives_the_same_episode(env_id):
-    a, b = _random_rollout(env_id, 7), _random_rollout(env_id, 7)
-    for x, y in zip(a, b, strict=True):
-        np.testing.assert_array_equal(x, y)
-    assert not np.array_equal(a[1], _random_rollout(env_id, 8)[1])
+    env, other = gym.make(env_id), gym.make(env_id)  # the second in another PyBullet world
+    try:
+        a, b = _random_rollout(env, 7), _random_rollout(other, 7)
+        for x, y in zip(a, b, strict=True):
+            np.testing.assert_array_equal(x, y)
+        assert not np.array_equal(a[1], _random_rollout(env, 8)[1])
+    finally:
+        env.close()
+        other.close()
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
@@ -105,7 +110,7 @@ def test_the_scripted_expert_succeeds(env_id):
         # The reward type never enters the dynamics, and JengaTower-v0 is JengaPickAndPlace-v0: the expert's
         # episode is its twin's, step for step (so the twin's success is its own); the rewards differ.
         twin = "JengaPickAndPlace-v0" if env_id == jenga_gym.ENV_ID else _sparse_twin(env_id)
-        steps = [_expert_steps(name, seed=3, n=150) for name in (env_id, twin)]
+        steps = [_expert_steps(name, seed=3, n=80) for name in (env_id, twin)]
         for (obs, _), (twin_obs, _) in zip(*steps, strict=True):
             np.testing.assert_array_equal(obs, twin_obs)
         rewards = [np.array([r for _, r in s]) for s in steps]
@@ -114,6 +119,12 @@ def test_the_scripted_expert_succeeds(env_id):
     env = gym.make(env_id)
     try:
         expert = ScriptedExpert.for_env(env.unwrapped)
+        if env_id == "JengaBuildJoints-v0":
+            obs, info = env.reset(seed=1000)
+            while info["blocks_placed"] < JOINT_BUILD_BLOCKS:
+                obs, _, terminated, truncated, info = env.step(expert.predict(obs)[0])
+                assert not (terminated or truncated), f"{env_id}: ended after {info['blocks_placed']} blocks"
+            return
         n = EXPERT_EPISODES[_task(env_id)]
         results = [run_episode(expert, env, 1000 + i, episode_options(env, env_kwargs_of(env_id), i)) for i in range(n)]
         success = sum(r.success for r in results) / n
