@@ -146,7 +146,7 @@ class SuccessEval(BaseCallback):
         self.timesteps.append(int(self.num_timesteps))
         self.success.append(rate)
         line = f"[eval] {self.num_timesteps} steps: "
-        score = None  # eval_episodes 0: the selection score comes from the chained track, if any
+        score = None  # eval_episodes 0: the score comes from the chained episodes or the whole builds, if any
         if rate:
             score = float(np.mean(rate))
             self.logger.record("eval/success_rate", score)
