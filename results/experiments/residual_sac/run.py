@@ -21,9 +21,11 @@ from stable_baselines3.common.callbacks import BaseCallback
 import jenga_gym  # noqa: F401  (registers the environment)
 from agents.features import JengaFeatures
 from agents.finetune import DemoAnchor
+from agents.io import atomic_write
 from agents.policies import load_model
 from agents.residual import ResidualEnv, ResidualPolicy, zero_residual_actor
 from agents.rollout import run_episode
+from agents.shaping import PaceShaping
 
 EVAL_SEED = 50_000  # the evaluation episodes' seeds: no training episode uses them
 
@@ -36,6 +38,7 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=40_000, help="online env steps")
     parser.add_argument("--scale", type=float, default=0.5, help="the residual's bound (fraction of the action)")
     parser.add_argument("--gated", action="store_true", help="the bound times the base's speed")
+    parser.add_argument("--shaping", action="store_true", help="train on the pace-shaped reward (agents.shaping)")
     parser.add_argument("--gamma", type=float, default=0.99)
     parser.add_argument("--lr", type=float, default=3e-4)
     parser.add_argument("--log-std", type=float, default=-1.0, help="the actor's initial log-std")
@@ -56,7 +59,10 @@ def main() -> None:
     env_kwargs = dict(action_mode="cartesian", blocks_per_episode=args.blocks, start_layers="random",
                       reward_type="sparse")
     base = load_model(args.base)
-    env = ResidualEnv(gym.make("JengaTower-v0", **env_kwargs), base, args.scale, args.gated)
+    env = gym.make("JengaTower-v0", **env_kwargs)
+    if args.shaping:
+        env = PaceShaping(env, args.gamma)
+    env = ResidualEnv(env, base, args.scale, args.gated)
     model = SAC("MultiInputPolicy", env, gamma=args.gamma, learning_rate=args.lr, buffer_size=300_000,
                 batch_size=256, learning_starts=0, seed=args.seed, device="cpu",
                 policy_kwargs=dict(net_arch=[256, 256], features_extractor_class=JengaFeatures))
@@ -77,24 +83,31 @@ def main() -> None:
         def __init__(self):
             super().__init__()
             self.episode_return, self.returns, self.start = 0.0, [], time.perf_counter()
+            self.episode_steps, self.steps = 0, []
 
         def _on_step(self) -> bool:
             self.episode_return += float(self.locals["rewards"][0])
+            self.episode_steps += 1
             if self.locals["dones"][0]:
                 self.returns.append(self.episode_return)
-                self.episode_return = 0.0
+                self.steps.append(self.episode_steps)
+                self.episode_return, self.episode_steps = 0.0, 0
                 if len(self.returns) % 10 == 0:
                     write({"train_step": self.num_timesteps, "mean_return_10": float(np.mean(self.returns[-10:])),
+                           "mean_steps_10": float(np.mean(self.steps[-10:])),
                            "ent_coef": float(torch.exp(self.model.log_ent_coef.detach())),
                            "sps": round(self.num_timesteps / (time.perf_counter() - self.start), 1)})
             if self.num_timesteps % args.eval_every == 0:
                 evaluate(self.num_timesteps)
-                self.model.save(args.out / f"residual_{self.num_timesteps}")
+                save(f"residual_{self.num_timesteps}")
             return True
+
+    def save(name: str) -> None:
+        atomic_write(args.out / f"{name}.zip", model.save)
 
     evaluate(0)
     model.learn(args.steps, callback=[DemoAnchor(None, hold_steps=args.hold, bc_steps=0), Progress()])
-    model.save(args.out / "residual_final")
+    save("residual_final")
 
 
 if __name__ == "__main__":
