@@ -25,7 +25,7 @@ import numpy as np
 from agents.inference import lean
 from jenga_gym.validation import is_finite_number
 
-__all__ = ["ResidualEnv", "ResidualPolicy", "combine", "zero_residual_actor"]
+__all__ = ["GATES", "ResidualEnv", "ResidualPolicy", "combine", "zero_residual_actor"]
 
 
 def _check_scale(scale: float) -> float:
@@ -34,14 +34,31 @@ def _check_scale(scale: float) -> float:
     return float(scale)
 
 
-def combine(base_action: np.ndarray, residual: np.ndarray, scale: float, gated: bool = False) -> np.ndarray:
+GATES = ("none", "speed", "transit")
+TRANSIT = 0.95  # the "transit" gate opens while the base drives a motion axis at this much of its limit, or more
+
+
+def _check_gate(gate: str) -> str:
+    if gate not in GATES:
+        raise ValueError(f"the residual's gate must be one of {list(GATES)}, got {gate!r}")
+    return gate
+
+
+def combine(base_action: np.ndarray, residual: np.ndarray, scale: float, gate: str = "none") -> np.ndarray:
     """The executed action: the base's motion plus ``scale`` times the residual, clipped to [-1, 1];
-    the base's suction command (the last entry) unchanged. ``gated``: the residual's bound also shrinks
-    with the base's own speed (its largest motion entry), so where the base moves slowly (the last
-    centimetres to a block or a slot) the residual can change little."""
+    the base's suction command (the last entry) unchanged.
+
+    ``gate`` decides where the residual may act: ``"none"`` everywhere; ``"speed"``: its bound shrinks with
+    the base's own speed (its largest motion entry), so where the base moves slowly (the last centimetres
+    to a block or a slot) the residual can change little; ``"transit"``: only while the base drives some
+    motion axis at its limit (``TRANSIT``), i.e. on the way between the feeder and the tower, and never in
+    the fine work at either end."""
     action = np.array(base_action, dtype=np.float32, copy=True)
-    if gated:
-        scale = scale * float(np.max(np.abs(action[:-1])))
+    speed = float(np.max(np.abs(action[:-1])))
+    if gate == "speed":
+        scale = scale * speed
+    elif gate == "transit" and speed < TRANSIT:
+        return action
     motion = action[:-1] + scale * np.asarray(residual, dtype=np.float32)
     action[:-1] = np.clip(motion, -1.0, 1.0)
     return action
@@ -56,14 +73,14 @@ class ResidualEnv(gym.Wrapper):
     :param env: a ``JengaTower-v0`` environment (either action mode)
     :param base: the frozen base policy (anything with SB3's ``predict``); a model gets the lean path
     :param scale: the residual's bound, a fraction of the action range, in (0, 2]
-    :param gated: the bound shrinks with the base's speed (:func:`combine`)
+    :param gate: where the residual acts, one of :data:`GATES` (:func:`combine`)
     """
 
-    def __init__(self, env: gym.Env, base, scale: float = 0.5, gated: bool = False):
+    def __init__(self, env: gym.Env, base, scale: float = 0.5, gate: str = "none"):
         super().__init__(env)
         self.base = lean(base)
         self.scale = _check_scale(scale)
-        self.gated = bool(gated)
+        self.gate = _check_gate(gate)
         n_motion = env.action_space.shape[0] - 1
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(n_motion,), dtype=np.float32)
         self._obs = None
@@ -78,7 +95,7 @@ class ResidualEnv(gym.Wrapper):
             raise ValueError(f"the residual must be {self.action_space.shape[0]} finite numbers in [-1, 1], "
                              f"got {residual!r}")
         base_action, _ = self.base.predict(self._obs, deterministic=True)
-        action = combine(base_action, np.clip(residual, -1.0, 1.0), self.scale, self.gated)
+        action = combine(base_action, np.clip(residual, -1.0, 1.0), self.scale, self.gate)
         self._obs, reward, terminated, truncated, info = self.env.step(action)
         info = {**info, "base_action": base_action, "action": action}
         return self._obs, reward, terminated, truncated, info
@@ -90,17 +107,17 @@ class ResidualPolicy:
     :param base: the frozen base policy
     :param residual: the trained residual (an SB3 model of :class:`ResidualEnv`'s spaces)
     :param scale: the scale it was trained with
-    :param gated: whether it was trained gated
+    :param gate: the gate it was trained with
     """
 
-    def __init__(self, base, residual, scale: float, gated: bool = False):
+    def __init__(self, base, residual, scale: float, gate: str = "none"):
         self.base, self.residual, self.scale = lean(base), lean(residual), _check_scale(scale)
-        self.gated = bool(gated)
+        self.gate = _check_gate(gate)
 
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
         base_action, _ = self.base.predict(observation, deterministic=True)
         correction, _ = self.residual.predict(observation, deterministic=deterministic)
-        return combine(base_action, correction, self.scale, self.gated), state
+        return combine(base_action, correction, self.scale, self.gate), state
 
 
 def zero_residual_actor(model, log_std: float = -1.0) -> None:

@@ -17,6 +17,18 @@ def test_combine_adds_the_scaled_residual_to_the_motion_and_keeps_the_suction():
     assert combine(base, np.ones(4), 2.0)[-1] == 1.0 and combine(-base, np.ones(4), 2.0)[-1] == -1.0
 
 
+def test_the_gates_open_where_they_say():
+    transit = np.array([1.0, 0.3, 0.0, 0.0, 1.0], dtype=np.float32)  # the base at its limit on x
+    fine = np.array([0.2, 0.0, -0.1, 0.0, 1.0], dtype=np.float32)  # the base creeping to a slot
+    residual = np.array([0.0, 0.5, 0.5, 0.0])
+    np.testing.assert_allclose(combine(transit, residual, 1.0, "transit"), [1.0, 0.8, 0.5, 0.0, 1.0])
+    np.testing.assert_array_equal(combine(fine, residual, 1.0, "transit"), fine)  # closed: the base alone
+    np.testing.assert_allclose(combine(fine, residual, 1.0, "speed"), [0.2, 0.1, 0.0, 0.0, 1.0], atol=1e-7)
+    np.testing.assert_allclose(combine(fine, residual, 1.0, "none"), [0.2, 0.5, 0.4, 0.0, 1.0], atol=1e-7)
+    with pytest.raises(ValueError, match=r"gate must be one of \['none', 'speed', 'transit'\], got 'fast'"):
+        ResidualEnv(gym.make("JengaTower-v0"), _Still(), gate="fast")
+
+
 @pytest.mark.parametrize("mode", ["cartesian", "joint"])
 def test_a_zero_residual_replays_the_base_episode(mode):
     kw = dict(action_mode=mode, blocks_per_episode=1, start_layers=3)

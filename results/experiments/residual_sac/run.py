@@ -2,7 +2,7 @@
 
 Writes ``log.jsonl`` (training returns every 10 episodes, and the periodic evaluations) and a checkpoint of
 the residual at each evaluation into ``--out``. Run from the checkout:
-``python results/experiments/residual_sac/run.py --out out/residual_r1 --gated``.
+``python results/experiments/residual_sac/run.py --out out/residual_r1 --gate speed``.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from agents.features import JengaFeatures
 from agents.finetune import DemoAnchor
 from agents.io import atomic_write
 from agents.policies import load_model
-from agents.residual import ResidualEnv, ResidualPolicy, zero_residual_actor
+from agents.residual import GATES, ResidualEnv, ResidualPolicy, zero_residual_actor
 from agents.rollout import run_episode
 from agents.shaping import PaceShaping
 
@@ -37,7 +37,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--steps", type=int, default=40_000, help="online env steps")
     parser.add_argument("--scale", type=float, default=0.5, help="the residual's bound (fraction of the action)")
-    parser.add_argument("--gated", action="store_true", help="the bound times the base's speed")
+    parser.add_argument("--gate", choices=GATES, default="none", help="where the residual acts (agents.residual)")
     parser.add_argument("--shaping", action="store_true", help="train on the pace-shaped reward (agents.shaping)")
     parser.add_argument("--gamma", type=float, default=0.99)
     parser.add_argument("--lr", type=float, default=3e-4)
@@ -62,7 +62,7 @@ def main() -> None:
     env = gym.make("JengaTower-v0", **env_kwargs)
     if args.shaping:
         env = PaceShaping(env, args.gamma)
-    env = ResidualEnv(env, base, args.scale, args.gated)
+    env = ResidualEnv(env, base, args.scale, args.gate)
     model = SAC("MultiInputPolicy", env, gamma=args.gamma, learning_rate=args.lr, buffer_size=300_000,
                 batch_size=256, learning_starts=0, seed=args.seed, device="cpu",
                 policy_kwargs=dict(net_arch=[256, 256], features_extractor_class=JengaFeatures))
@@ -70,7 +70,7 @@ def main() -> None:
     eval_env = gym.make("JengaTower-v0", **env_kwargs)
 
     def evaluate(step: int) -> None:
-        policy = ResidualPolicy(base, model, args.scale, args.gated)
+        policy = ResidualPolicy(base, model, args.scale, args.gate)
         start = time.perf_counter()
         results = [run_episode(policy, eval_env, EVAL_SEED + i, {"start_layers": (i * 5) % 16})
                    for i in range(args.eval_episodes)]
