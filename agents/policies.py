@@ -128,7 +128,8 @@ def _check_spaces(model, env: gym.Env, path) -> None:
 def load_policy(spec: str, env: gym.Env, algo: str | None = None, seed: int = 0):
     """``"scripted"``, ``"random"`` or the path of a saved SB3 model, ready to ``predict``.
 
-    The scripted expert is made for ``env``: its action mode, arm and tower.
+    The scripted expert is made for ``env``: its action mode, arm and tower. A residual saved by
+    :func:`agents.residual.save_residual` comes with its base, as the combined policy.
     """
     if spec == "scripted":
         return ScriptedExpert.for_env(env)
@@ -138,7 +139,13 @@ def load_policy(spec: str, env: gym.Env, algo: str | None = None, seed: int = 0)
         spec = spec + ".zip"
     if not Path(spec).exists():
         raise FileNotFoundError(f"policy {spec!r} is neither 'scripted', 'random' nor an existing model file")
-    return load_model(spec, algo, env)
+    model = load_model(spec, algo)
+    if getattr(model, "residual_settings", None):  # a residual on a frozen base (agents.residual)
+        from agents.residual import residual_policy
+
+        return residual_policy(model, spec, env)
+    _check_spaces(model, env, spec)
+    return model
 
 
 def export_model(source: str | Path, destination: str | Path, algo: str | None = None) -> Path:

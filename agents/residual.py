@@ -19,13 +19,17 @@ space is the residual's); :class:`ResidualPolicy` is the combined policy, for ev
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import gymnasium as gym
 import numpy as np
 
 from agents.inference import lean
+from agents.io import atomic_write
 from jenga_gym.validation import is_finite_number
 
-__all__ = ["GATES", "ResidualEnv", "ResidualPolicy", "combine", "zero_residual_actor"]
+__all__ = ["GATES", "ResidualEnv", "ResidualPolicy", "combine", "residual_policy", "save_residual",
+           "zero_residual_actor"]
 
 
 def _check_scale(scale: float) -> float:
@@ -132,3 +136,34 @@ def zero_residual_actor(model, log_std: float = -1.0) -> None:
         actor.mu.bias.zero_()
         actor.log_std.weight.zero_()
         actor.log_std.bias.fill_(float(log_std))
+
+
+def save_residual(model, path: str | Path, base: str | Path, scale: float, gate: str = "none") -> Path:
+    """Save a trained residual so that :func:`agents.policies.load_policy` (and so ``jenga-evaluate``) loads
+    it as the combined policy: the model's file carries its base's path (relative to the residual's own
+    folder when the base lies there or below), its scale and its gate. Written atomically.
+
+    :return: the written path
+    """
+    path = Path(path).with_suffix(".zip")
+    base = Path(base).resolve()
+    try:
+        base_ref = str(base.relative_to(path.parent.resolve()))
+    except ValueError:
+        base_ref = str(base)
+    model.residual_settings = {"base": base_ref, "scale": _check_scale(scale), "gate": _check_gate(gate)}
+    path.parent.mkdir(parents=True, exist_ok=True)
+    atomic_write(path, model.save)
+    return path
+
+
+def residual_policy(model, path: str | Path, env: gym.Env | None = None) -> ResidualPolicy:
+    """The combined policy of a residual ``model`` loaded from ``path`` (saved by :func:`save_residual`),
+    its base loaded and checked against ``env``."""
+    from agents.policies import load_model
+
+    settings = model.residual_settings
+    base = Path(settings["base"])
+    if not base.is_absolute():
+        base = Path(path).parent / base
+    return ResidualPolicy(load_model(base, env=env), model, settings["scale"], settings["gate"])

@@ -1,11 +1,13 @@
 """agents.residual: a residual at zero is its base, the suction stays the base's, bad input is refused."""
 
+from pathlib import Path
+
 import gymnasium as gym
 import numpy as np
 import pytest
 
 import jenga_gym  # noqa: F401
-from agents.residual import ResidualEnv, ResidualPolicy, combine
+from agents.residual import ResidualEnv, ResidualPolicy, combine, save_residual
 from agents.scripted import ScriptedExpert
 
 
@@ -115,3 +117,22 @@ def _field(name):
 
     s = OBSERVATION_SLICES[name]
     return s.start, s.stop
+
+
+def test_a_saved_residual_loads_as_the_combined_policy(tmp_path):
+    from stable_baselines3 import SAC
+
+    from agents.policies import load_model, load_policy
+
+    base_path = Path(__file__).resolve().parents[1] / "models" / "bc_sac_JengaTower-v0.zip"
+    env = gym.make("JengaTower-v0")
+    residual_env = ResidualEnv(gym.make("JengaTower-v0"), load_model(base_path), scale=0.5, gate="transit")
+    model = SAC("MultiInputPolicy", residual_env, seed=0, device="cpu", buffer_size=1,
+                policy_kwargs=dict(net_arch=[8]))
+    path = save_residual(model, tmp_path / "residual", base_path, 0.5, "transit")
+    policy = load_policy(str(path), env)
+    assert isinstance(policy, ResidualPolicy) and (policy.scale, policy.gate) == (0.5, "transit")
+    obs, _ = env.reset(seed=3)
+    base_action = load_model(base_path).predict(obs, deterministic=True)[0]
+    correction = model.predict(obs, deterministic=True)[0]
+    np.testing.assert_array_equal(policy.predict(obs)[0], combine(base_action, correction, 0.5, "transit"))

@@ -21,9 +21,8 @@ from stable_baselines3.common.callbacks import BaseCallback
 import jenga_gym  # noqa: F401  (registers the environment)
 from agents.features import JengaFeatures
 from agents.finetune import DemoAnchor
-from agents.io import atomic_write
 from agents.policies import load_model
-from agents.residual import GATES, ResidualEnv, ResidualPolicy, zero_residual_actor
+from agents.residual import GATES, ResidualEnv, ResidualPolicy, save_residual, zero_residual_actor
 from agents.rollout import run_episode
 from agents.shaping import PaceShaping
 
@@ -103,7 +102,7 @@ def main() -> None:
             return True
 
     def save(name: str) -> None:
-        atomic_write(args.out / f"{name}.zip", model.save)
+        save_residual(model, args.out / name, args.base, args.scale, args.gate)
 
     evaluate(0)
     model.learn(args.steps, callback=[DemoAnchor(None, hold_steps=args.hold, bc_steps=0), Progress()])
