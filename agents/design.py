@@ -256,11 +256,11 @@ def sweep(base: Design, axes: list[tuple[str, np.ndarray]], builds: int = 1, see
 def recommend(cells: list[dict], names: tuple[str, str], builds: int) -> dict | None:
     """The cell with the shortest links (the smallest sum of the swept lengths) among those whose expert
     built every tower (or, with no builds, that reach every pose) with every joint at least
-    :data:`GOOD_MARGIN` inside its limits."""
+    :data:`GOOD_MARGIN` inside its limits; of equal sums, the one with the larger margin."""
     good = [c for c in cells if c["all_reachable"] and (c["built"] if builds else True)
             and c["min_margin_deg"] is not None and c["min_margin_deg"] >= math.degrees(GOOD_MARGIN)]
     lengths = [n for n in names if n in LENGTHS] or list(names)
-    return min(good, key=lambda c: sum(c[n] for n in lengths), default=None)
+    return min(good, key=lambda c: (round(sum(c[n] for n in lengths), 9), -c["min_margin_deg"]), default=None)
 
 
 # -- outputs ----------------------------------------------------------------------------------

@@ -71,20 +71,26 @@ def combine(base_action: np.ndarray, residual: np.ndarray, scale: float, gate: s
 class ResidualEnv(gym.Wrapper):
     """The environment as the residual sees it: its action is the correction to ``base``'s motion.
 
-    The observation, reward, termination and ``info`` are the wrapped environment's; ``info`` also holds
-    the step's ``base_action`` and the executed ``action``.
+    The observation, termination and ``info`` are the wrapped environment's; ``info`` also holds the
+    step's ``base_action`` and the executed ``action``. The reward is the wrapped environment's, less
+    ``cost`` times the squared change the residual made to the base's motion (summed over the axes, in
+    action units), so a residual departs from the base only where that pays.
 
     :param env: a ``JengaTower-v0`` environment (either action mode)
     :param base: the frozen base policy (anything with SB3's ``predict``); a model gets the lean path
     :param scale: the residual's bound, a fraction of the action range, in (0, 2]
     :param gate: where the residual acts, one of :data:`GATES` (:func:`combine`)
+    :param cost: reward lost per unit of squared change to the base's motion, >= 0
     """
 
-    def __init__(self, env: gym.Env, base, scale: float = 0.5, gate: str = "none"):
+    def __init__(self, env: gym.Env, base, scale: float = 0.5, gate: str = "none", cost: float = 0.0):
         super().__init__(env)
+        if not (is_finite_number(cost) and cost >= 0.0):
+            raise ValueError(f"the residual's cost must be a number >= 0, got {cost!r}")
         self.base = lean(base)
         self.scale = _check_scale(scale)
         self.gate = _check_gate(gate)
+        self.cost = float(cost)
         n_motion = env.action_space.shape[0] - 1
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(n_motion,), dtype=np.float32)
         self._obs = None
@@ -102,6 +108,8 @@ class ResidualEnv(gym.Wrapper):
         action = combine(base_action, np.clip(residual, -1.0, 1.0), self.scale, self.gate)
         self._obs, reward, terminated, truncated, info = self.env.step(action)
         info = {**info, "base_action": base_action, "action": action}
+        if self.cost:
+            reward = float(reward) - self.cost * float(np.sum((action[:-1] - base_action[:-1]) ** 2))
         return self._obs, reward, terminated, truncated, info
 
 

@@ -136,3 +136,17 @@ def test_a_saved_residual_loads_as_the_combined_policy(tmp_path):
     base_action = load_model(base_path).predict(obs, deterministic=True)[0]
     correction = model.predict(obs, deterministic=True)[0]
     np.testing.assert_array_equal(policy.predict(obs)[0], combine(base_action, correction, 0.5, "transit"))
+
+
+def test_the_cost_charges_the_change_the_residual_made():
+    kw = dict(blocks_per_episode=1, start_layers=0)
+    free = ResidualEnv(gym.make("JengaTower-v0", **kw), _Still(), scale=0.5)
+    charged = ResidualEnv(gym.make("JengaTower-v0", **kw), _Still(), scale=0.5, cost=2.0)
+    free.reset(seed=1)
+    charged.reset(seed=1)
+    residual = np.array([1.0, -0.4, 0.0, 0.0])
+    _, reward, _, _, _ = free.step(residual)
+    _, charged_reward, _, _, info = charged.step(residual)
+    assert charged_reward == pytest.approx(reward - 2.0 * (0.5**2 + 0.2**2))
+    with pytest.raises(ValueError, match="cost must be a number >= 0, got -1"):
+        ResidualEnv(gym.make("JengaTower-v0"), _Still(), cost=-1)

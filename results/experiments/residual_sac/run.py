@@ -37,6 +37,7 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=40_000, help="online env steps")
     parser.add_argument("--scale", type=float, default=0.5, help="the residual's bound (fraction of the action)")
     parser.add_argument("--gate", choices=GATES, default="none", help="where the residual acts (agents.residual)")
+    parser.add_argument("--cost", type=float, default=0.0, help="reward lost per squared change to the base's motion")
     parser.add_argument("--shaping", action="store_true", help="train on the pace-shaped reward (agents.shaping)")
     parser.add_argument("--gamma", type=float, default=0.99)
     parser.add_argument("--lr", type=float, default=3e-4)
@@ -61,7 +62,7 @@ def main() -> None:
     env = gym.make("JengaTower-v0", **env_kwargs)
     if args.shaping:
         env = PaceShaping(env, args.gamma)
-    env = ResidualEnv(env, base, args.scale, args.gate)
+    env = ResidualEnv(env, base, args.scale, args.gate, args.cost)
     model = SAC("MultiInputPolicy", env, gamma=args.gamma, learning_rate=args.lr, buffer_size=300_000,
                 batch_size=256, learning_starts=0, seed=args.seed, device="cpu",
                 policy_kwargs=dict(net_arch=[256, 256], features_extractor_class=JengaFeatures))
