@@ -244,6 +244,9 @@ def ray_runtime(address: str, connect_timeout: float = DEFAULT_CONNECT_TIMEOUT) 
         return
     os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")  # no usage report to Ray's servers from a benchmark run
     if address.startswith(LOCAL):
+        # Ray starts its workers at niceness 15: beside any other job on the machine they crawl (a whole build
+        # got 6% of a core beside two trainings). On a runtime of its own the project's tasks are the work.
+        os.environ.setdefault("RAY_worker_niceness", "0")
         # address="local" starts a new runtime even when RAY_ADDRESS points at a cluster.
         ray.init(address=LOCAL, num_cpus=_local_cpus(address), include_dashboard=False,
                  logging_level=logging.WARNING)

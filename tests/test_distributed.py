@@ -146,6 +146,11 @@ def test_local_runtime_same_results_as_serial_in_order():
     assert finished != list(range(6)), "tasks on 2 CPUs should finish out of submission order"
 
 
+def test_a_local_runtime_runs_its_workers_at_this_process_priority():
+    # Ray's default puts workers at niceness 15, where a build beside two trainings got 6% of a core.
+    assert ray_map(os.nice, [0], "local:1", progress=False) == [os.nice(0)]
+
+
 @pytest.fixture(scope="class")
 def local_ray():
     """One local runtime for the tests of a class (ray_map uses a runtime already running as it is)."""
