@@ -160,9 +160,29 @@ def _build_task(item: tuple[Design, int]) -> dict:
     return build_once(*item)
 
 
-def verdict(reach: list[PoseReach], loads: list[PoseLoad], builds: list[dict]) -> tuple[bool, str]:
+def carry_rise(layout: TowerLayout) -> float:
+    """How far above a slot's top face the expert carries the tool to bring a block over the tower (m)."""
+    from agents.scripted import ExpertSettings
+
+    return ExpertSettings().carry_clearance + layout.block.height
+
+
+def _short_rise(reach: list[PoseReach], needed: float) -> str:
+    """A note on the slots with less room to rise above them than the expert's carry needs, or ''."""
+    short = [r for r in reach if r.name.startswith("slot") and r.reachable and r.rise < needed]
+    if not short:
+        return ""
+    worst = min(short, key=lambda r: r.rise)
+    return (f"; {len(short)} slot(s) with less room to rise than the expert's carry needs ({1000 * needed:.0f} mm): "
+            f"{worst.name} {1000 * worst.rise:.0f} mm")
+
+
+def verdict(reach: list[PoseReach], loads: list[PoseLoad], builds: list[dict],
+            needed_rise: float = 0.045) -> tuple[bool, str]:
     """Whether the design builds the tower, and a line saying why: the first thing that stops it, or the
-    binding constraint (the smallest joint margin) when nothing does."""
+    binding constraint (the smallest joint margin) when nothing does. Slots with less room to rise above
+    them than ``needed_rise`` (the expert's carry height, m) are named as the likely cause of a failed
+    build, or as a warning when no build ran."""
     unreachable = [r for r in reach if not r.reachable]
     if unreachable:
         names = ", ".join(r.name for r in unreachable[:6]) + (" ..." if len(unreachable) > 6 else "")
@@ -183,9 +203,11 @@ def verdict(reach: list[PoseReach], loads: list[PoseLoad], builds: list[dict]) -
         worst = min(failed, key=lambda b: b["blocks_placed"])
         return False, (f"does not build: the expert built {len(builds) - len(failed)} of {len(builds)} towers "
                        f"(seed {worst['seed']}: {worst['blocks_placed']}/{worst['blocks']} blocks"
-                       f"{', collapsed' if worst['collapsed'] else ''}); tightest joint: {binding}")
+                       f"{', collapsed' if worst['collapsed'] else ''}){_short_rise(reach, needed_rise)}; "
+                       f"tightest joint: {binding}")
     if not builds:
-        return True, f"reaches and holds every pose (no build run); binding constraint: {binding}"
+        return True, (f"reaches and holds every pose (no build run); binding constraint: {binding}"
+                      f"{_short_rise(reach, needed_rise)}")
     return True, f"builds: {len(builds)}/{len(builds)} towers by the expert; binding constraint: {binding}"
 
 
@@ -200,7 +222,7 @@ def assess(design: Design, builds: int = 2, seed: int = 0, ray_address: str | No
     if feasible and builds > 0:
         done = ray_map(_build_task, [(design, seed + k) for k in range(builds)], ray_address, desc="builds",
                        progress=progress)
-    ok, line = verdict(reach, loads, done)
+    ok, line = verdict(reach, loads, done, carry_rise(design.layout))
     return {"design": _design_dict(design), "builds_tower": ok, "verdict": line,
             "reach": [r.as_dict() for r in reach], "load": [load.as_dict() for load in loads], "builds": done,
             "wall_seconds": time.perf_counter() - start}
@@ -220,8 +242,10 @@ def _cell_reach(design: Design) -> dict:
     reachable = all(r.reachable for r in reach)
     margins = [r.margin for r in reach if r.reachable]
     worst = min((r for r in reach if r.reachable), key=lambda r: r.margin, default=None)
+    rises = [r.rise for r in reach if r.name.startswith("slot") and r.reachable]
     return {"all_reachable": reachable, "unreachable": [r.name for r in reach if not r.reachable],
             "min_margin_deg": math.degrees(min(margins)) if margins and reachable else None,
+            "min_rise_mm": 1000 * min(rises) if rises else None,
             "binding": f"{worst.binding_joint} at {worst.name}" if worst is not None and reachable else None}
 
 

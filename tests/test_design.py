@@ -99,3 +99,12 @@ def test_the_tower_distance_moves_the_tower_along_its_bearing():
     x, y = design.layout.center
     assert math.hypot(x, y) == pytest.approx(0.4)
     assert math.atan2(y, x) == pytest.approx(math.atan2(TowerLayout().center[1], TowerLayout().center[0]))
+
+
+def test_an_arm_that_reaches_the_top_slots_without_room_to_carry_over_them_is_warned():
+    # d2 + d3 = 0.425 m reaches every slot, but not the carry height over the top layers: the expert's
+    # builds stop at block 50 on this arm (results/design).
+    result = assess(Design(arm=parse_spec(["d2:0.225", "d3:0.2"], ArmSpec())), builds=0, progress=False)
+    assert result["builds_tower"]  # every pose reachable and held: no build ran to say otherwise
+    assert "less room to rise than the expert's carry needs (45 mm): slot 50" in result["verdict"]
+    assert "less room to rise" not in assess(Design(), builds=0, progress=False)["verdict"]
