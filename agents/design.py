@@ -383,16 +383,17 @@ def plot_sweep(result: dict, path: Path) -> None:
     fig.colorbar(image, ax=ax, label="smallest joint margin over the build's poses (deg)")
     marked = {name: getattr(REPORT_ARM, name) for name in (name_x, name_y) if name in LENGTHS}
     if len(marked) == 2:
-        ax.plot(marked[name_x], marked[name_y], marker="*", ms=18, mfc="none", mec="k", mew=1.5, ls="",
+        ax.plot(marked[name_x], marked[name_y], marker="o", ms=24, mfc="none", mec="k", mew=1.5, ls="",
                 label="the report's arm")
     best = result["recommended"]
     if best:
         ax.plot(best[name_x], best[name_y], marker="s", ms=22, mfc="none", mec="b", mew=1.5, ls="", label="recommended")
-    ax.legend(loc="upper right", fontsize=8)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=2, fontsize=8, frameon=False)
     ax.set(xlabel=f"{name_x} (m)", ylabel=f"{name_y} (m)",
            title=f"Does the arm build the tower? (B: the expert built it, x: did not, -: out of reach; "
                  f"{result['builds_per_cell']} build(s) per cell)")
     ax.title.set_fontsize(8)
+    fig.tight_layout()
     atomic_write(path, lambda tmp: fig.savefig(tmp, dpi=110, format="png"))
 
 
