@@ -57,8 +57,9 @@ class PhysicsConfig:
         ``dynamic_layers`` layers) and keeps the frozen ones frozen, unless a guard trips: any
         dynamic block resting on the frozen part (or lower than its top) moving faster than 5 mm/s
         makes the whole tower dynamic at once. The stand test of a finished tower always runs with
-        every block dynamic. Opt-in while its outcomes are checked against ``"full"``; ``True`` is
-        the measured default.
+        every block dynamic. Opt-in: checked against ``"full"`` it changed 2 of 20 whole builds by the
+        shipped clone (both lost at 52/54 blocks; results/experiments/top_only_wake), so ``True`` stays the
+        default.
     :param sleeping: let resting blocks fall asleep (Bullet deactivation); contact wakes them.
     :param gravity: (m/s^2)
     """
