@@ -403,7 +403,7 @@ def _write_json(path: Path, data: dict) -> None:
 
 # -- the command ------------------------------------------------------------------------------
 def build_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="jenga-design", description=__doc__.splitlines()[0],
+    ap = argparse.ArgumentParser(prog="jenga-design", description=__doc__.splitlines()[0].replace("``", ""),
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--arm", choices=("default", "table2"), default="default",
                     help="the arm the --spec changes start from: the environment's (default) or the report's Table 2")
