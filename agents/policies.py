@@ -140,10 +140,12 @@ def load_policy(spec: str, env: gym.Env, algo: str | None = None, seed: int = 0)
     if not Path(spec).exists():
         raise FileNotFoundError(f"policy {spec!r} is neither 'scripted', 'random' nor an existing model file")
     model = load_model(spec, algo)
-    if getattr(model, "residual_settings", None):  # a residual on a frozen base (agents.residual)
-        from agents.residual import residual_policy
+    settings = getattr(model, "residual_settings", None)
+    if settings:  # a residual on a frozen base (agents.residual), which acts with its base
+        from agents.residual import ResidualPolicy, residual_base
 
-        return residual_policy(model, spec, env)
+        base = load_model(residual_base(model, spec), env=env)
+        return ResidualPolicy(base, model, settings["scale"], settings["gate"])
     _check_spaces(model, env, spec)
     return model
 

@@ -28,7 +28,7 @@ from agents.inference import lean
 from agents.io import atomic_write
 from jenga_gym.validation import is_finite_number
 
-__all__ = ["GATES", "ResidualEnv", "ResidualPolicy", "combine", "residual_policy", "save_residual",
+__all__ = ["GATES", "ResidualEnv", "ResidualPolicy", "combine", "residual_base", "save_residual",
            "zero_residual_actor"]
 
 
@@ -165,13 +165,7 @@ def save_residual(model, path: str | Path, base: str | Path, scale: float, gate:
     return path
 
 
-def residual_policy(model, path: str | Path, env: gym.Env | None = None) -> ResidualPolicy:
-    """The combined policy of a residual ``model`` loaded from ``path`` (saved by :func:`save_residual`),
-    its base loaded and checked against ``env``."""
-    from agents.policies import load_model
-
-    settings = model.residual_settings
-    base = Path(settings["base"])
-    if not base.is_absolute():
-        base = Path(path).parent / base
-    return ResidualPolicy(load_model(base, env=env), model, settings["scale"], settings["gate"])
+def residual_base(model, path: str | Path) -> Path:
+    """Where the base of a residual ``model`` loaded from ``path`` (saved by :func:`save_residual`) lies."""
+    base = Path(model.residual_settings["base"])
+    return base if base.is_absolute() else Path(path).parent / base
