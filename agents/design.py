@@ -19,7 +19,7 @@ distance from the base along its bearing) makes a grid instead: each cell's smal
 every pose is reachable, and (``--builds``, default 1 per reachable cell) whether the expert builds the
 tower; a heatmap PNG and JSON. The report's arm is marked on the map.
 
-Everything is written to ``--output`` (``design.json``, ``design.md``, ``reach.png``, or ``sweep.json``,
+Everything is written to ``--output`` (``assessment.json``, ``assessment.md``, ``reach.png``, or ``sweep.json``,
 ``sweep.md``, ``sweep.png``) and the table printed.
 """
 
@@ -453,10 +453,10 @@ def main(argv: list[str] | None = None) -> int:
         else:
             result = assess(design, builds, args.seed, args.ray_address, not args.no_progress)
             text = reach_markdown(result)
-            _write_json(args.output / "design.json", result)
-            atomic_write(args.output / "design.md", lambda tmp: tmp.write_text(text))
+            _write_json(args.output / "assessment.json", result)
+            atomic_write(args.output / "assessment.md", lambda tmp: tmp.write_text(text))
             plot_reach(result, design, args.output / "reach.png")
-            written = ("design.json", "design.md", "reach.png")
+            written = ("assessment.json", "assessment.md", "reach.png")
     except (RayConnectionError, TaskError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

@@ -65,11 +65,11 @@ def test_a_sweep_marks_the_cells_that_reach_and_recommends_the_shortest_with_mar
 def test_the_command_builds_the_tower_with_the_default_arm(tmp_path, capsys):
     # One whole 54-block build by the expert (~15 s): the verdict must come from a real build.
     assert main(["--builds", "1", "--output", str(tmp_path), "--no-progress"]) == 0
-    result = json.loads((tmp_path / "design.json").read_text())
+    result = json.loads((tmp_path / "assessment.json").read_text())
     assert result["builds_tower"] and result["builds"][0]["blocks_placed"] == 54
     assert result["verdict"].startswith("builds: 1/1 towers")
     assert (tmp_path / "reach.png").stat().st_size > 10_000
-    assert "| slot 53 | yes |" in (tmp_path / "design.md").read_text()
+    assert "| slot 53 | yes |" in (tmp_path / "assessment.md").read_text()
     assert "builds: 1/1" in capsys.readouterr().out
 
 
