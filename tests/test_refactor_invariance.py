@@ -9,13 +9,21 @@ Re-recorded since: ``expert-joint-last-layer``, when the joint-mode expert learn
 the arm reaches over the top layers (before, it stopped there for good), ``model-joint-*``, when the
 shipped joint-mode model was retrained from demonstrations of that expert, and ``model-cartesian-*``, when
 the shipped cartesian clone was re-made in a clean clone (its demonstrations recorded afresh).
+
+The episodes are hashed in a child process whose numpy keeps to the x86-64-v3 (AVX2) kernels: on a CPU
+with AVX-512 numpy dispatches its trigonometry to other kernels, whose last bits differ, and every
+episode's digest with them (measured on an AMD EPYC with AVX-512: all 16 expert and model digests
+changed, the random ones did not). Every x86-64 machine of the last decade runs the AVX2 kernels alike.
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
+import os
+import platform
 import struct
+import subprocess
 import sys
 from pathlib import Path
 
@@ -28,6 +36,8 @@ import jenga_gym
 ROOT = Path(__file__).resolve().parent.parent
 FIXTURE = Path(__file__).resolve().parent / "data" / "episode_digests.json"
 STEPS = 200
+# numpy's dispatch targets above x86-64-v3, switched off in the hashing process (module docstring)
+PINNED = {"NPY_DISABLE_CPU_FEATURES": "X86_V4 AVX512_ICL AVX512_SPR AVX512_SKX AVX512_CLX AVX512_CNL"}
 MODELS = {"cartesian": ROOT / "models" / "bc_sac_JengaTower-v0.zip",
           "joint": ROOT / "models" / "bc_sac_joint_JengaTower-v0.zip"}
 # name -> (policy, action mode, seed, env kwargs, steps): each mode's expert, model and random actions over
@@ -116,26 +126,57 @@ def _recorded() -> dict:
     return json.loads(FIXTURE.read_text())
 
 
+def all_digests(info_keys: list[str] | None) -> tuple[dict[str, str], list[str] | None]:
+    """Every case's digest, in this process (models only where SB3 is installed)."""
+    digests, keys = {}, info_keys
+    for name in sorted(CASES):
+        if CASES[name][0] == "model":
+            try:
+                import stable_baselines3  # noqa: F401
+            except ImportError:
+                continue
+        digests[name], keys = episode_digest(name, keys)
+    return digests, keys
+
+
+def pinned_digests(info_keys: list[str] | None) -> tuple[dict[str, str], list[str] | None]:
+    """:func:`all_digests` in a child process with numpy's kernels pinned (module docstring), on x86-64."""
+    if platform.machine().lower() not in ("x86_64", "amd64") or os.environ.get("NPY_DISABLE_CPU_FEATURES"):
+        return all_digests(info_keys)
+    out = subprocess.run([sys.executable, __file__, "--digests", json.dumps(info_keys)], capture_output=True,
+                         text=True, env={**os.environ, **PINNED}, cwd=ROOT, timeout=600, check=False)
+    if out.returncode != 0:
+        raise RuntimeError(f"hashing the episodes failed:\n{out.stderr[-3000:]}")
+    result = json.loads(out.stdout.strip().splitlines()[-1])
+    return result["digests"], result["info_keys"]
+
+
+@pytest.fixture(scope="module")
+def digests() -> dict[str, str]:
+    return pinned_digests(_recorded()["info_keys"])[0]
+
+
 @pytest.mark.parametrize("name", sorted(CASES))
-def test_episode_is_bit_identical_to_the_recording(name):
+def test_episode_is_bit_identical_to_the_recording(name, digests):
     if CASES[name][0] == "model":
         pytest.importorskip("stable_baselines3")
-    recorded = _recorded()
-    digest, _ = episode_digest(name, recorded["info_keys"])
-    assert digest == recorded["digests"][name], f"{name}: the episode changed"
+    assert digests[name] == _recorded()["digests"][name], f"{name}: the episode changed"
 
 
 def record() -> None:
     """Write the fixture from the code as it is."""
-    digests, keys = {}, None
-    for name in sorted(CASES):
-        digests[name], keys = episode_digest(name, keys)
-        print(name, digests[name])
+    digests, keys = pinned_digests(None)
+    for name, digest in digests.items():
+        print(name, digest)
     FIXTURE.parent.mkdir(exist_ok=True)
     FIXTURE.write_text(json.dumps({"info_keys": keys, "digests": digests}, indent=1) + "\n")
 
 
 if __name__ == "__main__":
-    if sys.argv[1:] != ["--record"]:
+    if sys.argv[1:] == ["--record"]:
+        record()
+    elif len(sys.argv) == 3 and sys.argv[1] == "--digests":  # the child process of pinned_digests
+        found, used = all_digests(json.loads(sys.argv[2]))
+        print(json.dumps({"digests": found, "info_keys": used}))
+    else:
         sys.exit("usage: python tests/test_refactor_invariance.py --record")
-    record()
