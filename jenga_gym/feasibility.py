@@ -14,7 +14,6 @@ torque limits the simulation applies.
 
 from __future__ import annotations
 
-import math
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -24,7 +23,7 @@ from jenga_gym.kinematics import JOINT_NAMES, ArmSpec, UnreachableError, inverse
 from jenga_gym.sim.scene import FeederConfig
 from jenga_gym.tower import TowerLayout
 
-__all__ = ["PoseReach", "PoseLoad", "reach_table", "load_table", "HOME_TOOL", "RISE_CAP"]
+__all__ = ["PoseReach", "PoseLoad", "reach_pose", "build_poses", "reach_table", "load_table", "RISE_CAP"]
 
 RISE_CAP = 0.10  # m: the rise above a pose is searched up to this
 _SEARCH = 0.30  # m: the radial edge is searched this far in and out
@@ -170,8 +169,3 @@ def load_table(spec: ArmSpec, reach: list[PoseReach], layout: TowerLayout | None
         ratios = tau / limits
         loads.append(PoseLoad(r.name, tuple(tau.tolist()), tuple(ratios.tolist()), JOINT_NAMES[int(ratios.argmax())]))
     return loads
-
-
-def degrees(value: float | None) -> float | None:
-    """Radians to degrees at the report's edge (None stays None)."""
-    return None if value is None else math.degrees(value)
