@@ -178,11 +178,11 @@ def _short_rise(reach: list[PoseReach], needed: float) -> str:
 
 
 def verdict(reach: list[PoseReach], loads: list[PoseLoad], builds: list[dict],
-            needed_rise: float = 0.045) -> tuple[bool, str]:
+            needed_rise: float) -> tuple[bool, str]:
     """Whether the design builds the tower, and a line saying why: the first thing that stops it, or the
     binding constraint (the smallest joint margin) when nothing does. Slots with less room to rise above
-    them than ``needed_rise`` (the expert's carry height, m) are named as the likely cause of a failed
-    build, or as a warning when no build ran."""
+    them than ``needed_rise`` (the expert's carry height, m; :func:`carry_rise`) are named as the likely
+    cause of a failed build, or as a warning when no build ran."""
     unreachable = [r for r in reach if not r.reachable]
     if unreachable:
         names = ", ".join(r.name for r in unreachable[:6]) + (" ..." if len(unreachable) > 6 else "")

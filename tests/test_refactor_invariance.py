@@ -128,14 +128,15 @@ def _recorded() -> dict:
 
 def all_digests(info_keys: list[str] | None) -> tuple[dict[str, str], list[str] | None]:
     """Every case's digest, in this process (models only where SB3 is installed)."""
+    try:
+        import stable_baselines3  # noqa: F401
+        kinds = {"expert", "model", "random"}
+    except ImportError:
+        kinds = {"expert", "random"}
     digests, keys = {}, info_keys
     for name in sorted(CASES):
-        if CASES[name][0] == "model":
-            try:
-                import stable_baselines3  # noqa: F401
-            except ImportError:
-                continue
-        digests[name], keys = episode_digest(name, keys)
+        if CASES[name][0] in kinds:
+            digests[name], keys = episode_digest(name, keys)
     return digests, keys
 
 
