@@ -163,7 +163,12 @@ class BehaviourCloning:
         if not self.stochastic:
             action_loss = F.mse_loss(self.actor(obs_t, **self._deterministic), target)
             return action_loss, action_loss
-        mean, log_std, _ = self.actor.get_action_dist_params(obs_t)
+        members = getattr(self.actor, "member_dist_params", None)
+        if members is not None:  # an ensemble (agents.ensemble): every head fits the labels on its own
+            mean, log_std = members(obs_t)
+            target = target.expand_as(mean)
+        else:
+            mean, log_std, _ = self.actor.get_action_dist_params(obs_t)
         action_loss = F.mse_loss(th.tanh(mean), target)
         return action_loss + 0.1 * F.mse_loss(log_std, th.full_like(log_std, self.log_std_target)), action_loss
 

@@ -88,7 +88,8 @@ def _is_squashed_gaussian(policy) -> bool:
 
     actor = getattr(policy, "actor", None)
     return (isinstance(getattr(actor, "action_dist", None), SquashedDiagGaussianDistribution)
-            and not getattr(actor, "use_sde", True) and hasattr(actor, "latent_pi") and hasattr(actor, "mu"))
+            and not getattr(actor, "use_sde", True) and hasattr(actor, "latent_pi") and hasattr(actor, "mu")
+            and not hasattr(actor, "member_dist_params"))  # an ensemble's mode is its heads' mean, not its first's
 
 
 def lean(policy):

@@ -429,6 +429,8 @@ class Experiment:
     def _new_model(self):
         hp = algo_kwargs(self.config.hyperparams, self.env.action_space.shape[0])
         policy = hp.pop("policy", "MultiInputPolicy")
+        if "." in policy:  # a policy class of its own, e.g. agents.ensemble.EnsembleSACPolicy
+            policy = _import_object(policy)
         return algo_class(self.config.algo)(policy, self.env, seed=self.config.seed, device="cpu", verbose=0,
                                             tensorboard_log=str(self.run_folder / TENSORBOARD), **hp)
 
