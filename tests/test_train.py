@@ -796,3 +796,16 @@ def test_a_run_without_evaluation_episodes_draws_no_empty_curve(yamls, tmp_path)
         run = train_from_argv([*_args("sac", tmp_path, yamls["sac"], 0)[:-2], "--eval-episodes", "0",
                                "--env-kwargs", "start_layers:17"])
     assert (run / f"{ENV}.zip").is_file() and not (run / "learning_curve.png").exists()
+
+
+def test_a_yaml_may_name_a_policy_class(tmp_path, capsys):
+    # The ensemble clone's YAML names agents.ensemble.EnsembleSACPolicy; the saved model keeps it.
+    hp = _tiny_hyperparams("sac", policy="agents.ensemble.EnsembleSACPolicy")
+    hp["policy_kwargs"] = {**hp["policy_kwargs"], "ensemble_size": 2}
+    run = train_from_argv(_args("sac", tmp_path, _write_yaml(tmp_path / "ensemble.yml", hp), 60))
+    actor = load_model(run / f"{ENV}.zip").policy.actor
+    assert type(actor).__name__ == "EnsembleActor" and actor.ensemble_size == 2
+    hp["policy"] = "agents.ensemble.NoSuchPolicy"
+    with pytest.raises(SystemExit) as exc:
+        train_from_argv(_args("sac", tmp_path / "bad", _write_yaml(tmp_path / "bad.yml", hp), 60))
+    assert exc.value.code == 2 and "cannot import 'agents.ensemble.NoSuchPolicy'" in capsys.readouterr().err
