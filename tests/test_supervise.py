@@ -1,6 +1,7 @@
 """agents.supervise: a child runs to its end, and a cancelled supervisor lets it save before re-raising."""
 
 import _thread
+import signal
 import sys
 import threading
 import time
@@ -35,10 +36,15 @@ def test_a_cancelled_supervisor_sends_sigterm_and_waits_for_the_child(tmp_path):
         _thread.interrupt_main()
 
     codes = []
+    # interrupt_main acts only while Python handles SIGINT; a test runner's worker process may ignore it.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     threading.Thread(target=interrupt_when_ready, daemon=True).start()
     start = time.monotonic()
-    with open(log_path, "w") as log, pytest.raises(KeyboardInterrupt):
-        run_supervised([sys.executable, "-c", _SAVES_ON_SIGTERM], str(tmp_path), log, on_exit=codes.append)
+    try:
+        with open(log_path, "w") as log, pytest.raises(KeyboardInterrupt):
+            run_supervised([sys.executable, "-c", _SAVES_ON_SIGTERM], str(tmp_path), log, on_exit=codes.append)
+    finally:
+        signal.signal(signal.SIGINT, previous)
     assert codes == [7]  # the child's own exit after SIGTERM, not a kill
     assert time.monotonic() - start < 30
 
