@@ -135,6 +135,6 @@ def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, 
     helped = f", {record['expert_steps']} of them the expert's" if settings.takeover_after else ""
     print(f"[dagger] round {round_index}: {recording.successes}/{recording.attempts} episodes completed "
           f"({recording.transitions} steps{helped}; the expert labelled every state); cloned "
-          f"{'afresh' if settings.refit == 'fresh' else 'on'} on {len(data['action'])} transitions for "
+          f"{'afresh' if settings.refit == 'fresh' else 'further'} on {len(data['action'])} transitions for "
           f"{settings.epochs} epochs (loss {losses[0]:.4f} -> {losses[-1]:.4f})", flush=True)
     return record
