@@ -11,9 +11,17 @@ whenever the policy has placed nothing for N steps, until the next placement
 on, instead of repeating one state until its time runs out. The learner's environment steps count as the
 run's online steps, so the periodic evaluation's curve reads "clone at 0, after round r at its steps".
 
+A whole build's success hangs on every one of 54 placements, so each refit is a new draw of the policy: one
+refit can lose most of the builds its predecessor completed. With ``accept: better`` the refit policy first
+builds ``episodes`` episodes of its own (seeds of their own, labelled by the expert like every DAgger
+episode, and pooled for the next refit), and replaces the round's policy only if it completes at least as
+many of them as the round's policy completed of its builds; otherwise the round's policy is kept, weights
+and all. The evaluation after the round then sees the policy kept.
+
 Each round's dataset and the learner that made it are kept in the run folder, ``dagger/round_<r>/`` and
-``dagger/learner_<r>.zip``, and ``dagger/progress.yml`` lists the rounds done: a resumed run reuses them and
-goes on with the next round.
+``dagger/learner_<r>.zip`` (with ``accept: better`` also the refit's builds and the refit, ``dagger/check_<r>/``
+and ``dagger/check_<r>.zip``), and ``dagger/progress.yml`` lists the rounds done: a resumed run reuses them
+and goes on with the next round.
 """
 
 from __future__ import annotations
@@ -26,17 +34,19 @@ from typing import Any
 from agents.cli import check_int_setting, settings_from_yaml
 from agents.runs import DAGGER, PROGRESS, save_model, write_yaml
 
-__all__ = ["DaggerSettings", "REFITS", "rounds_done", "dagger_round"]
+__all__ = ["DaggerSettings", "REFITS", "ACCEPTS", "rounds_done", "dagger_round", "round_datasets"]
 
 # Reset seeds of DAgger episodes: away from the evaluations' (0..., 10 000 + ...) and the shipped recordings'.
 _SEED_PER_TRAINING_SEED = 10_000
 _SEED_PER_ROUND = 1_000
 REFITS = ("fresh", "continue")
+ACCEPTS = ("always", "better")
+_CHECK_SEED_OFFSET = _SEED_PER_ROUND // 2  # the refit's own builds: seeds after the round's learner's
 
 
 @dataclass(frozen=True)
 class DaggerSettings:
-    """The YAML's ``dagger: {rounds, episodes, env_kwargs, epochs, refit, takeover_after, seed}``.
+    """The YAML's ``dagger: {rounds, episodes, env_kwargs, epochs, refit, accept, takeover_after, seed}``.
 
     :param rounds: DAgger rounds after the first clone (0: none)
     :param episodes: episodes the policy acts in per round
@@ -45,10 +55,13 @@ class DaggerSettings:
     :param epochs: cloning epochs on the pooled data after each round
     :param refit: ``"fresh"``: each round clones from newly initialised actor weights; ``"continue"``: from
         the current ones
+    :param accept: ``"always"``: each refit replaces the policy; ``"better"``: only if its own ``episodes``
+        builds complete at least as many as the round's policy completed (module docstring)
     :param takeover_after: steps without a placement after which the expert acts until the next placement
         (0: never)
     :param seed: reset seed of round 0's first episode for training seed 0; training seed ``s``, round ``r``,
-        episode ``i`` uses ``seed + 10 000 s + 1 000 r + i``
+        episode ``i`` uses ``seed + 10 000 s + 1 000 r + i`` (the refit's own builds, ``accept: better``:
+        ``... + 500 + i``)
     """
 
     rounds: int = 0
@@ -57,6 +70,7 @@ class DaggerSettings:
                                                       "start_held": 0.0})
     epochs: int = 10
     refit: str = "fresh"
+    accept: str = "always"
     takeover_after: int = 0
     seed: int = 300_000
 
@@ -66,6 +80,10 @@ class DaggerSettings:
             check_int_setting("dagger", name, getattr(self, name), low, high)
         if self.refit not in REFITS:
             raise ValueError(f"dagger.refit must be one of {', '.join(REFITS)}, got {self.refit!r}")
+        if self.accept not in ACCEPTS:
+            raise ValueError(f"dagger.accept must be one of {', '.join(ACCEPTS)}, got {self.accept!r}")
+        if self.accept == "better":  # the refit's own builds take the second half of the round's seeds
+            check_int_setting("dagger", "episodes", self.episodes, 1, _CHECK_SEED_OFFSET)
         if not isinstance(self.env_kwargs, dict):
             raise ValueError(f"dagger.env_kwargs must be a mapping, got {self.env_kwargs!r}")
 
@@ -78,6 +96,10 @@ class DaggerSettings:
         """Reset seed of the first episode of round ``round_index`` of training seed ``training_seed``."""
         return self.seed + _SEED_PER_TRAINING_SEED * training_seed + _SEED_PER_ROUND * round_index
 
+    def check_seed(self, training_seed: int, round_index: int) -> int:
+        """Reset seed of the first of the refit's own builds in that round (``accept: better``)."""
+        return self.first_seed(training_seed, round_index) + _CHECK_SEED_OFFSET
+
 
 def rounds_done(run: Path) -> list[dict[str, Any]]:
     """The rounds a run has finished, as ``dagger/progress.yml`` lists them (none: ``[]``)."""
@@ -85,6 +107,12 @@ def rounds_done(run: Path) -> list[dict[str, Any]]:
 
     path = Path(run) / DAGGER / PROGRESS
     return list(yaml.safe_load(path.read_text()).get("rounds", [])) if path.exists() else []
+
+
+def round_datasets(run: Path, round_index: int) -> list[Path]:
+    """The datasets a finished round added to the pool: its learner's builds, and the refit's own if recorded."""
+    folder = Path(run) / DAGGER
+    return [path for path in (folder / f"round_{round_index}", folder / f"check_{round_index}") if path.exists()]
 
 
 def _expert_steps(episodes: list) -> int:
@@ -97,7 +125,8 @@ def _expert_steps(episodes: list) -> int:
 def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, run: Path, env_kwargs: dict,
                  training_seed: int, ray_address: str | None = None, progress: bool = True) -> dict[str, Any]:
     """One round: ``model`` acts, the expert labels, ``pool`` (Minari episodes) grows by the round's episodes, and
-    the actor is cloned on the pool. The model's ``num_timesteps`` grows by the learner's steps.
+    the actor is cloned on the pool (with ``accept: better``, kept only if its own builds do as well). The
+    model's ``num_timesteps`` grows by the learner's steps (the refit's own builds included).
 
     :param pool: the episodes cloned so far (demonstrations and earlier rounds); extended in place
     :param run: the run folder (the round's files go to ``run/dagger/``)
@@ -111,30 +140,47 @@ def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, 
     folder = Path(run) / DAGGER
     folder.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
-    learner = folder / f"learner_{round_index}.zip"
-    save_model(model, learner, with_buffer=False)
-    dataset = folder / f"round_{round_index}"
-    recording = record_demos(settings.episodes, {**env_kwargs, **settings.env_kwargs},
-                             seed=settings.first_seed(training_seed, round_index), only_success=False,
-                             path_or_id=dataset, progress=progress, learner=str(learner), ray_address=ray_address,
-                             overwrite=True, takeover_after=settings.takeover_after)
-    episodes = load_demos(str(dataset))
-    pool.extend(episodes)
+
+    def builds(name: str, seed: int):
+        """``model`` (saved as ``dagger/<name>.zip``) acts in the round's episodes, the expert labelling."""
+        learner = folder / f"{name}.zip"
+        save_model(model, learner, with_buffer=False)
+        dataset = folder / name.replace("learner", "round")
+        recording = record_demos(settings.episodes, {**env_kwargs, **settings.env_kwargs}, seed=seed,
+                                 only_success=False, path_or_id=dataset, progress=progress, learner=str(learner),
+                                 ray_address=ray_address, overwrite=True, takeover_after=settings.takeover_after)
+        episodes = load_demos(str(dataset))
+        pool.extend(episodes)
+        model.num_timesteps += recording.transitions
+        return recording, episodes
+
+    recording, episodes = builds(f"learner_{round_index}", settings.first_seed(training_seed, round_index))
     data = to_transitions(pool)
+    before = {k: v.clone() for k, v in model.policy.actor.state_dict().items()}
     seed = training_seed + 1 + round_index
     if settings.refit == "fresh":
         reinitialise_actor(model, seed)
     losses = clone_actions(model, data["observation"], demo_labels(data), epochs=settings.epochs, seed=seed)
-    model.num_timesteps += recording.transitions
     record = {"round": round_index, "episodes": recording.episodes, "learner_steps": recording.transitions,
               "learner_success": round(recording.success_rate, 4),
               "expert_steps": _expert_steps(episodes), "pool_transitions": int(len(data["action"])),
-              "loss": [round(losses[0], 5), round(losses[-1], 5)], "num_timesteps": int(model.num_timesteps),
-              "wall_seconds": round(time.perf_counter() - start, 1)}
+              "loss": [round(losses[0], 5), round(losses[-1], 5)]}
+    verdict = ""
+    if settings.accept == "better":
+        check, _ = builds(f"check_{round_index}", settings.check_seed(training_seed, round_index))
+        kept = check.successes >= recording.successes
+        if not kept:  # the round's policy stays, weights and all (TD3's target actor with it)
+            model.policy.actor.load_state_dict(before)
+            if getattr(model, "actor_target", None) is not None:
+                model.actor_target.load_state_dict(before)
+        record.update(check_steps=check.transitions, check_success=round(check.success_rate, 4), refit_kept=kept)
+        verdict = (f"; the refit completed {check.successes}/{check.attempts} of its own builds, so it "
+                   f"{'replaces' if kept else 'does not replace'} the round's policy")
+    record.update(num_timesteps=int(model.num_timesteps), wall_seconds=round(time.perf_counter() - start, 1))
     write_yaml(folder / PROGRESS, {"rounds": [*rounds_done(run), record]}, sort_keys=False)
     helped = f", {record['expert_steps']} of them the expert's" if settings.takeover_after else ""
     print(f"[dagger] round {round_index}: {recording.successes}/{recording.attempts} episodes completed "
           f"({recording.transitions} steps{helped}; the expert labelled every state); cloned "
           f"{'afresh' if settings.refit == 'fresh' else 'further'} on {len(data['action'])} transitions for "
-          f"{settings.epochs} epochs (loss {losses[0]:.4f} -> {losses[-1]:.4f})", flush=True)
+          f"{settings.epochs} epochs (loss {losses[0]:.4f} -> {losses[-1]:.4f}){verdict}", flush=True)
     return record

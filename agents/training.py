@@ -42,7 +42,6 @@ from agents.policies import ALGOS, algo_class
 from agents.runs import (
     COMPARISON,
     CONFIG,
-    DAGGER,
     DEMOS_TIMING,
     EVALUATIONS,
     LEARNING_CURVE,
@@ -525,7 +524,7 @@ class Experiment:
     def _dagger(self) -> None:
         """The YAML's DAgger rounds not yet done (:mod:`agents.dagger`): the clone is evaluated first, then the
         model after every round, each saved as the run's model."""
-        from agents.dagger import dagger_round, rounds_done
+        from agents.dagger import dagger_round, round_datasets, rounds_done
         from agents.dataset import load_demos
 
         config, settings = self.config, self.config.dagger
@@ -536,7 +535,8 @@ class Experiment:
         if not self.evaluator.timesteps:  # the clone the rounds start from
             self.evaluator.evaluate_at(self.model)
         for r in range(done):  # a resumed run: the rounds already recorded are in its pool
-            self._pool.extend(load_demos(str(self.run_folder / DAGGER / f"round_{r}")))
+            for dataset in round_datasets(self.run_folder, r):
+                self._pool.extend(load_demos(str(dataset)))
         for r in range(done, settings.rounds):
             dagger_round(self.model, self._pool, settings, r, self.run_folder, config.env_kwargs, config.seed,
                          config.ray_address, config.progress)

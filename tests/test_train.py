@@ -464,11 +464,48 @@ def test_dagger_rounds_after_the_clone_and_their_resume(demos, tmp_path, monkeyp
     assert run_state(run, ENV, 0, final_eval_episodes=0) == "finished"
 
 
+@pytest.mark.parametrize("check_completes", [False, True])
+def test_dagger_keeps_the_rounds_policy_unless_the_refit_builds_as_well(check_completes, demos, tmp_path,
+                                                                          monkeypatch, capsys):
+    import dataclasses
+
+    from agents import recording
+    from agents.dagger import rounds_done
+    from agents.dataset import load_demos
+
+    path, rec = demos
+    real_record = recording.record_demos
+
+    def judged(*args, **kwargs):  # the round's policy completes its build; the refit's as the test says
+        result = real_record(*args, **kwargs)
+        done = check_completes or "check_" not in str(kwargs["path_or_id"])
+        return dataclasses.replace(result, successes=result.attempts if done else 0)
+
+    monkeypatch.setattr(recording, "record_demos", judged)
+    entry = {**_DAGGER, "rounds": 1, "accept": "better"}
+    conf = _write_yaml(tmp_path / "sac.yml", _tiny_hyperparams("sac", dagger=entry))
+    run = train_from_argv(_args("sac", tmp_path, conf, 0, "--demos", str(path), "--pretrain-epochs", "1"))
+    out = capsys.readouterr().out
+    (record,) = rounds_done(run)
+    (check,) = load_demos(str(run / "dagger" / "check_0"))
+    assert check.infos["expert_action"].shape == (len(check.actions) + 1, 5)  # the refit's build, labelled
+    assert record["refit_kept"] is check_completes and record["check_steps"] == len(check.actions)
+    assert record["num_timesteps"] == record["learner_steps"] + record["check_steps"] == _progress(run)
+    assert ("so it replaces the round's policy" if check_completes else "does not replace") in out
+    final = load_model(run / f"{ENV}.zip").policy.actor.state_dict()
+    for name, model_path in (("round's policy", "learner_0.zip"), ("refit", "check_0.zip")):
+        same = all(torch.equal(v, load_model(run / "dagger" / model_path).policy.actor.state_dict()[k])
+                   for k, v in final.items())
+        assert same is (check_completes == (name == "refit")), name
+
+
 @pytest.mark.parametrize("entry, message", [
     ({"rounds": 1}, "dagger rounds start from a clone"),  # no demonstrations
     ({"rounds": -1}, "dagger.rounds must be an int in [0, 100], got -1"),
     ({"rounds": 1, "every": 2}, "dagger has unknown keys ['every']"),
     ({"rounds": 1, "refit": "warm"}, "dagger.refit must be one of fresh, continue, got 'warm'"),
+    ({"rounds": 1, "accept": "best"}, "dagger.accept must be one of always, better, got 'best'"),
+    ({"rounds": 1, "accept": "better", "episodes": 600}, "dagger.episodes must be an int in [1, 500], got 600"),
 ])
 def test_a_bad_dagger_entry_is_refused(entry, message, tmp_path, capsys):
     conf = _write_yaml(tmp_path / "sac.yml", _tiny_hyperparams("sac", dagger=entry))
