@@ -15,8 +15,9 @@ A whole build's success hangs on every one of 54 placements, so each refit is a 
 refit can lose most of the builds its predecessor completed. With ``accept: better`` the refit policy first
 builds ``episodes`` episodes of its own (seeds of their own, labelled by the expert like every DAgger
 episode, and pooled for the next refit), and replaces the round's policy only if it completes at least as
-many of them as the round's policy completed of its builds; otherwise the round's policy is kept, weights
-and all. The evaluation after the round then sees the policy kept.
+many of them with no step of the expert's as the round's policy completed of its builds (a takeover rescues
+a stall, so a rescued build does not count); otherwise the round's policy is kept, weights and all. The
+evaluation after the round then sees the policy kept.
 
 Each round's dataset and the learner that made it are kept in the run folder, ``dagger/round_<r>/`` and
 ``dagger/learner_<r>.zip`` (with ``accept: better`` also the refit's builds and the refit, ``dagger/check_<r>/``
@@ -56,7 +57,7 @@ class DaggerSettings:
     :param refit: ``"fresh"``: each round clones from newly initialised actor weights; ``"continue"``: from
         the current ones
     :param accept: ``"always"``: each refit replaces the policy; ``"better"``: only if its own ``episodes``
-        builds complete at least as many as the round's policy completed (module docstring)
+        builds complete at least as many with no help as the round's policy completed (module docstring)
     :param takeover_after: steps without a placement after which the expert acts until the next placement
         (0: never)
     :param seed: reset seed of round 0's first episode for training seed 0; training seed ``s``, round ``r``,
@@ -115,11 +116,21 @@ def round_datasets(run: Path, round_index: int) -> list[Path]:
     return [path for path in (folder / f"round_{round_index}", folder / f"check_{round_index}") if path.exists()]
 
 
-def _expert_steps(episodes: list) -> int:
-    """Steps where the expert acted (``takeover_after``): those whose executed action is its own label."""
+def _expert_acted(episode):
+    """Per step, whether the expert acted (``takeover_after``): its executed action is its own label."""
     import numpy as np
 
-    return int(sum(np.all(ep.actions == ep.infos["expert_action"][1:], axis=-1).sum() for ep in episodes))
+    return np.all(episode.actions == episode.infos["expert_action"][1:], axis=-1)
+
+
+def _expert_steps(episodes: list) -> int:
+    """Steps where the expert acted, over the episodes."""
+    return int(sum(_expert_acted(ep).sum() for ep in episodes))
+
+
+def _completed_alone(episodes: list) -> int:
+    """Episodes completed with no step of the expert's (a takeover rescues a stall, so it does not count)."""
+    return sum(bool(ep.infos["is_success"][-1]) and not _expert_acted(ep).any() for ep in episodes)
 
 
 def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, run: Path, env_kwargs: dict,
@@ -167,14 +178,17 @@ def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, 
               "loss": [round(losses[0], 5), round(losses[-1], 5)]}
     verdict = ""
     if settings.accept == "better":
-        check, _ = builds(f"check_{round_index}", settings.check_seed(training_seed, round_index))
-        kept = check.successes >= recording.successes
+        check, check_episodes = builds(f"check_{round_index}", settings.check_seed(training_seed, round_index))
+        alone, check_alone = _completed_alone(episodes), _completed_alone(check_episodes)
+        kept = check_alone >= alone
         if not kept:  # the round's policy stays, weights and all (TD3's target actor with it)
             model.policy.actor.load_state_dict(before)
             if getattr(model, "actor_target", None) is not None:
                 model.actor_target.load_state_dict(before)
-        record.update(check_steps=check.transitions, check_success=round(check.success_rate, 4), refit_kept=kept)
-        verdict = (f"; the refit completed {check.successes}/{check.attempts} of its own builds, so it "
+        record.update(completed_alone=alone, check_steps=check.transitions, check_completed_alone=check_alone,
+                      refit_kept=kept)
+        verdict = (f"; the round's policy completed {alone}/{len(episodes)} builds with no help, the refit "
+                   f"{check_alone}/{len(check_episodes)} of its own, so it "
                    f"{'replaces' if kept else 'does not replace'} the round's policy")
     record.update(num_timesteps=int(model.num_timesteps), wall_seconds=round(time.perf_counter() - start, 1))
     write_yaml(folder / PROGRESS, {"rounds": [*rounds_done(run), record]}, sort_keys=False)

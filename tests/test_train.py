@@ -467,21 +467,18 @@ def test_dagger_rounds_after_the_clone_and_their_resume(demos, tmp_path, monkeyp
 @pytest.mark.parametrize("check_completes", [False, True])
 def test_dagger_keeps_the_rounds_policy_unless_the_refit_builds_as_well(check_completes, demos, tmp_path,
                                                                           monkeypatch, capsys):
-    import dataclasses
-
-    from agents import recording
+    from agents import dagger
     from agents.dagger import rounds_done
     from agents.dataset import load_demos
 
     path, rec = demos
-    real_record = recording.record_demos
+    judged = []
 
-    def judged(*args, **kwargs):  # the round's policy completes its build; the refit's as the test says
-        result = real_record(*args, **kwargs)
-        done = check_completes or "check_" not in str(kwargs["path_or_id"])
-        return dataclasses.replace(result, successes=result.attempts if done else 0)
+    def completed_alone(episodes):  # the round's policy completes its build; the refit's as the test says
+        judged.append(len(episodes))
+        return 1 if len(judged) == 1 or check_completes else 0
 
-    monkeypatch.setattr(recording, "record_demos", judged)
+    monkeypatch.setattr(dagger, "_completed_alone", completed_alone)
     entry = {**_DAGGER, "rounds": 1, "accept": "better"}
     conf = _write_yaml(tmp_path / "sac.yml", _tiny_hyperparams("sac", dagger=entry))
     run = train_from_argv(_args("sac", tmp_path, conf, 0, "--demos", str(path), "--pretrain-epochs", "1"))
@@ -489,6 +486,7 @@ def test_dagger_keeps_the_rounds_policy_unless_the_refit_builds_as_well(check_co
     (record,) = rounds_done(run)
     (check,) = load_demos(str(run / "dagger" / "check_0"))
     assert check.infos["expert_action"].shape == (len(check.actions) + 1, 5)  # the refit's build, labelled
+    assert judged == [1, 1]  # the round's build, then the refit's
     assert record["refit_kept"] is check_completes and record["check_steps"] == len(check.actions)
     assert record["num_timesteps"] == record["learner_steps"] + record["check_steps"] == _progress(run)
     assert ("so it replaces the round's policy" if check_completes else "does not replace") in out
@@ -497,6 +495,22 @@ def test_dagger_keeps_the_rounds_policy_unless_the_refit_builds_as_well(check_co
         same = all(torch.equal(v, load_model(run / "dagger" / model_path).policy.actor.state_dict()[k])
                    for k, v in final.items())
         assert same is (check_completes == (name == "refit")), name
+
+
+def test_a_build_the_expert_helped_does_not_count_as_completed_alone():
+    from types import SimpleNamespace
+
+    from agents.dagger import _completed_alone
+
+    own, expert = np.zeros((3, 6), np.float32), np.ones((4, 6), np.float32)  # labels: one per state
+
+    def episode(success: bool, helped: bool):
+        actions = expert[1:].copy() if helped else own
+        actions[0] = 0.5  # the policy's own first step either way
+        return SimpleNamespace(actions=actions, infos={"expert_action": expert, "is_success": [False, success]})
+
+    builds = [episode(True, False), episode(True, True), episode(False, False), episode(True, False)]
+    assert _completed_alone(builds) == 2
 
 
 @pytest.mark.parametrize("entry, message", [
