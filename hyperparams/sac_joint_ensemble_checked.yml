@@ -1,8 +1,9 @@
 # sac_joint_ensemble.yml with every DAgger refit checked before it is kept (accept: better): after its 10
 # epochs on the pool, the refit ensemble builds 10 whole towers of its own (seeds of their own, labelled by
 # the expert and pooled like the rest), and replaces the round's policy only if it completes at least as
-# many as the round's policy completed of its 10; otherwise the round's policy stays. In
-# sac_joint_ensemble.yml one continued refit took training seed 1 from 18/20 whole builds to 2/20.
+# many with no step of the expert's as the round's policy completed of its 10 (the expert's takeover after
+# 150 idle steps rescues a stall, so a rescued build does not count); otherwise the round's policy stays.
+# In sac_joint_ensemble.yml one continued refit took training seed 1 from 18/20 whole builds to 2/20.
 JengaTower-v0:
   n_timesteps: 0
   env_kwargs: {action_mode: joint, blocks_per_episode: 1, start_layers: random, reward_type: sparse}
