@@ -34,6 +34,7 @@ from typing import Any
 
 from agents.cli import check_int_setting, settings_from_yaml
 from agents.runs import DAGGER, PROGRESS, save_model, write_yaml
+from jenga_gym.validation import is_number_in
 
 __all__ = ["DaggerSettings", "REFITS", "ACCEPTS", "rounds_done", "dagger_round", "round_datasets"]
 
@@ -47,7 +48,8 @@ _CHECK_SEED_OFFSET = _SEED_PER_ROUND // 2  # the refit's own builds: seeds after
 
 @dataclass(frozen=True)
 class DaggerSettings:
-    """The YAML's ``dagger: {rounds, episodes, env_kwargs, epochs, refit, accept, takeover_after, seed}``.
+    """The YAML's ``dagger: {rounds, episodes, env_kwargs, epochs, refit, learning_rate, accept, takeover_after,
+    seed}``.
 
     :param rounds: DAgger rounds after the first clone (0: none)
     :param episodes: episodes the policy acts in per round
@@ -56,6 +58,9 @@ class DaggerSettings:
     :param epochs: cloning epochs on the pooled data after each round
     :param refit: ``"fresh"``: each round clones from newly initialised actor weights; ``"continue"``: from
         the current ones
+    :param learning_rate: the refit's first learning rate (Adam; it steps down to 1/3 and 1/10 as cloning's
+        does). Cloning's 1e-3 redraws a converged actor within a few epochs; a continued refit at 1e-4 moves
+        it less
     :param accept: ``"always"``: each refit replaces the policy; ``"better"``: only if its own ``episodes``
         builds complete at least as many with no help as the round's policy completed (module docstring)
     :param takeover_after: steps without a placement after which the expert acts until the next placement
@@ -71,6 +76,7 @@ class DaggerSettings:
                                                       "start_held": 0.0})
     epochs: int = 10
     refit: str = "fresh"
+    learning_rate: float = 1e-3
     accept: str = "always"
     takeover_after: int = 0
     seed: int = 300_000
@@ -79,6 +85,8 @@ class DaggerSettings:
         for name, low, high in (("rounds", 0, 100), ("episodes", 1, 10_000), ("epochs", 1, 1_000),
                                 ("takeover_after", 0, 100_000), ("seed", 0, 2**31 - 1)):
             check_int_setting("dagger", name, getattr(self, name), low, high)
+        if not is_number_in(self.learning_rate, 1e-6, 1e-1):
+            raise ValueError(f"dagger.learning_rate must be a number in [1e-06, 0.1], got {self.learning_rate!r}")
         if self.refit not in REFITS:
             raise ValueError(f"dagger.refit must be one of {', '.join(REFITS)}, got {self.refit!r}")
         if self.accept not in ACCEPTS:
@@ -171,7 +179,8 @@ def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, 
     seed = training_seed + 1 + round_index
     if settings.refit == "fresh":
         reinitialise_actor(model, seed)
-    losses = clone_actions(model, data["observation"], demo_labels(data), epochs=settings.epochs, seed=seed)
+    losses = clone_actions(model, data["observation"], demo_labels(data), epochs=settings.epochs,
+                           learning_rate=settings.learning_rate, seed=seed)
     record = {"round": round_index, "episodes": recording.episodes, "learner_steps": recording.transitions,
               "learner_success": round(recording.success_rate, 4),
               "expert_steps": _expert_steps(episodes), "pool_transitions": int(len(data["action"])),

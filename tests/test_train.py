@@ -479,7 +479,7 @@ def test_dagger_keeps_the_rounds_policy_unless_the_refit_builds_as_well(check_co
         return 1 if len(judged) == 1 or check_completes else 0
 
     monkeypatch.setattr(dagger, "_completed_alone", completed_alone)
-    entry = {**_DAGGER, "rounds": 1, "accept": "better"}
+    entry = {**_DAGGER, "rounds": 1, "accept": "better", "learning_rate": 0.0001}
     conf = _write_yaml(tmp_path / "sac.yml", _tiny_hyperparams("sac", dagger=entry))
     run = train_from_argv(_args("sac", tmp_path, conf, 0, "--demos", str(path), "--pretrain-epochs", "1"))
     out = capsys.readouterr().out
@@ -519,6 +519,7 @@ def test_a_build_the_expert_helped_does_not_count_as_completed_alone():
     ({"rounds": 1, "every": 2}, "dagger has unknown keys ['every']"),
     ({"rounds": 1, "refit": "warm"}, "dagger.refit must be one of fresh, continue, got 'warm'"),
     ({"rounds": 1, "accept": "best"}, "dagger.accept must be one of always, better, got 'best'"),
+    ({"rounds": 1, "learning_rate": 0.0}, "dagger.learning_rate must be a number in [1e-06, 0.1], got 0.0"),
     ({"rounds": 1, "accept": "better", "episodes": 600}, "dagger.episodes must be an int in [1, 500], got 600"),
 ])
 def test_a_bad_dagger_entry_is_refused(entry, message, tmp_path, capsys):
