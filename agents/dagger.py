@@ -195,7 +195,7 @@ def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, 
             if getattr(model, "actor_target", None) is not None:
                 model.actor_target.load_state_dict(before)
         record.update(completed_alone=alone, check_steps=check.transitions, check_completed_alone=check_alone,
-                      refit_kept=kept)
+                      check_expert_steps=_expert_steps(check_episodes), refit_kept=kept)
         verdict = (f"; the round's policy completed {alone}/{len(episodes)} builds with no help, the refit "
                    f"{check_alone}/{len(check_episodes)} of its own, so it "
                    f"{'replaces' if kept else 'does not replace'} the round's policy")
