@@ -16,8 +16,9 @@ refit can lose most of the builds its predecessor completed. With ``accept: bett
 builds ``episodes`` episodes of its own (seeds of their own, labelled by the expert like every DAgger
 episode, and pooled for the next refit), and replaces the round's policy only if it completes at least as
 many of them with no step of the expert's as the round's policy completed of its builds (a takeover rescues
-a stall, so a rescued build does not count); otherwise the round's policy is kept, weights and all. The
-evaluation after the round then sees the policy kept.
+a stall, so a rescued build does not count), and on a tie, if the expert acted no more often in its builds;
+otherwise the round's policy is kept, weights and all. The evaluation after the round then sees the policy
+kept.
 
 Each round's dataset and the learner that made it are kept in the run folder, ``dagger/round_<r>/`` and
 ``dagger/learner_<r>.zip`` (with ``accept: better`` also the refit's builds and the refit, ``dagger/check_<r>/``
@@ -136,9 +137,13 @@ def _expert_steps(episodes: list) -> int:
     return int(sum(_expert_acted(ep).sum() for ep in episodes))
 
 
-def _completed_alone(episodes: list) -> int:
-    """Episodes completed with no step of the expert's (a takeover rescues a stall, so it does not count)."""
-    return sum(bool(ep.infos["is_success"][-1]) and not _expert_acted(ep).any() for ep in episodes)
+def _unaided(episodes: list) -> tuple[int, int]:
+    """How well a policy built on its own, best first when compared: (episodes completed with no step of the
+    expert's, minus the expert's steps). A takeover rescues a stall, so a rescued build does not count; a
+    build slower than ``takeover_after`` at one block counts as rescued too, so ties are common, and then
+    the policy the expert helped less wins."""
+    completed = sum(bool(ep.infos["is_success"][-1]) and not _expert_acted(ep).any() for ep in episodes)
+    return completed, -_expert_steps(episodes)
 
 
 def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, run: Path, env_kwargs: dict,
@@ -188,17 +193,17 @@ def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, 
     verdict = ""
     if settings.accept == "better":
         check, check_episodes = builds(f"check_{round_index}", settings.check_seed(training_seed, round_index))
-        alone, check_alone = _completed_alone(episodes), _completed_alone(check_episodes)
-        kept = check_alone >= alone
+        score, check_score = _unaided(episodes), _unaided(check_episodes)
+        kept = check_score >= score
         if not kept:  # the round's policy stays, weights and all (TD3's target actor with it)
             model.policy.actor.load_state_dict(before)
             if getattr(model, "actor_target", None) is not None:
                 model.actor_target.load_state_dict(before)
-        record.update(completed_alone=alone, check_steps=check.transitions, check_completed_alone=check_alone,
-                      check_expert_steps=_expert_steps(check_episodes), refit_kept=kept)
-        verdict = (f"; the round's policy completed {alone}/{len(episodes)} builds with no help, the refit "
-                   f"{check_alone}/{len(check_episodes)} of its own, so it "
-                   f"{'replaces' if kept else 'does not replace'} the round's policy")
+        record.update(completed_alone=score[0], check_steps=check.transitions, check_completed_alone=check_score[0],
+                      check_expert_steps=-check_score[1], refit_kept=kept)
+        verdict = (f"; the round's policy completed {score[0]}/{len(episodes)} builds with no help ({-score[1]} "
+                   f"expert steps), the refit {check_score[0]}/{len(check_episodes)} of its own ({-check_score[1]}), "
+                   f"so it {'replaces' if kept else 'does not replace'} the round's policy")
     record.update(num_timesteps=int(model.num_timesteps), wall_seconds=round(time.perf_counter() - start, 1))
     write_yaml(folder / PROGRESS, {"rounds": [*rounds_done(run), record]}, sort_keys=False)
     helped = f", {record['expert_steps']} of them the expert's" if settings.takeover_after else ""

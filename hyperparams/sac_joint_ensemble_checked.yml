@@ -2,7 +2,8 @@
 # epochs on the pool, the refit ensemble builds 10 whole towers of its own (seeds of their own, labelled by
 # the expert and pooled like the rest), and replaces the round's policy only if it completes at least as
 # many with no step of the expert's as the round's policy completed of its 10 (the expert's takeover after
-# 150 idle steps rescues a stall, so a rescued build does not count); otherwise the round's policy stays.
+# 150 idle steps rescues a stall, so a rescued build does not count), and on a tie if the expert acted no
+# more often in its builds; otherwise the round's policy stays.
 # In sac_joint_ensemble.yml one continued refit took training seed 1 from 18/20 whole builds to 2/20, and
 # seed 0's second from 20/20 to 0/20: at cloning's learning rate (1e-3) ten epochs redraw the actor, so the
 # refit here starts at 1e-4 (then 1/3 and 1/10 of it, as cloning steps down) and moves it less.

@@ -464,9 +464,10 @@ def test_dagger_rounds_after_the_clone_and_their_resume(demos, tmp_path, monkeyp
     assert run_state(run, ENV, 0, final_eval_episodes=0) == "finished"
 
 
-@pytest.mark.parametrize("check_completes", [False, True])
-def test_dagger_keeps_the_rounds_policy_unless_the_refit_builds_as_well(check_completes, demos, tmp_path,
-                                                                          monkeypatch, capsys):
+@pytest.mark.parametrize("check_score, check_completes", [((0, 0), False), ((1, -9), False), ((1, -5), True),
+                                                          ((2, -50), True)])
+def test_dagger_keeps_the_rounds_policy_unless_the_refit_builds_as_well(check_score, check_completes, demos,
+                                                                          tmp_path, monkeypatch, capsys):
     from agents import dagger
     from agents.dagger import rounds_done
     from agents.dataset import load_demos
@@ -474,11 +475,11 @@ def test_dagger_keeps_the_rounds_policy_unless_the_refit_builds_as_well(check_co
     path, rec = demos
     judged = []
 
-    def completed_alone(episodes):  # the round's policy completes its build; the refit's as the test says
+    def unaided(episodes):  # the round's policy: 1 build alone, 5 expert steps; the refit's as the test says
         judged.append(len(episodes))
-        return 1 if len(judged) == 1 or check_completes else 0
+        return (1, -5) if len(judged) == 1 else check_score
 
-    monkeypatch.setattr(dagger, "_completed_alone", completed_alone)
+    monkeypatch.setattr(dagger, "_unaided", unaided)
     entry = {**_DAGGER, "rounds": 1, "accept": "better", "learning_rate": 0.0001}
     conf = _write_yaml(tmp_path / "sac.yml", _tiny_hyperparams("sac", dagger=entry))
     run = train_from_argv(_args("sac", tmp_path, conf, 0, "--demos", str(path), "--pretrain-epochs", "1"))
@@ -500,7 +501,7 @@ def test_dagger_keeps_the_rounds_policy_unless_the_refit_builds_as_well(check_co
 def test_a_build_the_expert_helped_does_not_count_as_completed_alone():
     from types import SimpleNamespace
 
-    from agents.dagger import _completed_alone
+    from agents.dagger import _unaided
 
     own, expert = np.zeros((3, 6), np.float32), np.ones((4, 6), np.float32)  # labels: one per state
 
@@ -510,7 +511,7 @@ def test_a_build_the_expert_helped_does_not_count_as_completed_alone():
         return SimpleNamespace(actions=actions, infos={"expert_action": expert, "is_success": [False, success]})
 
     builds = [episode(True, False), episode(True, True), episode(False, False), episode(True, False)]
-    assert _completed_alone(builds) == 2
+    assert _unaided(builds) == (2, -2)  # the helped build: the expert's 2 steps after the policy's first
 
 
 @pytest.mark.parametrize("entry, message", [
