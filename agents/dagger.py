@@ -63,7 +63,8 @@ class DaggerSettings:
         does). Cloning's 1e-3 redraws a converged actor within a few epochs; a continued refit at 1e-4 moves
         it less
     :param accept: ``"always"``: each refit replaces the policy; ``"better"``: only if its own ``episodes``
-        builds complete at least as many with no help as the round's policy completed (module docstring)
+        builds complete at least as many with no help as the round's policy completed, and on a tie needed
+        the expert no more often (module docstring)
     :param takeover_after: steps without a placement after which the expert acts until the next placement
         (0: never)
     :param seed: reset seed of round 0's first episode for training seed 0; training seed ``s``, round ``r``,

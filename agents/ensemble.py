@@ -1,8 +1,9 @@
 """An ensemble of SAC actors that acts as one: the policy of a clone made of several clones.
 
 Behaviour clones of one dataset, each from its own initial weights, make different small errors; in joint mode
-those errors decide whether a whole build knocks the tower (one clone built 3/20 whole towers where the mean of
-three built 12/20). :class:`EnsembleSACPolicy` is SAC's ``MultiInputPolicy`` whose actor holds ``ensemble_size``
+those errors decide whether a whole build stalls or knocks the tower (one head per training seed built 3/20,
+14/20 and 0/20 whole towers, three heads as one 12/20, 18/20 and 15/20: results/sweeps/sac_joint_ensemble).
+:class:`EnsembleSACPolicy` is SAC's ``MultiInputPolicy`` whose actor holds ``ensemble_size``
 independent heads (each SAC's MLP, mean and log-std layers) on the shared, parameter-free features, and acts
 with the mean of their squashed actions. Behaviour cloning (:class:`agents.cloning.BehaviourCloning`) fits
 every head to the labels on its own; everything else (SB3's ``predict``, saving and loading, DAgger, the
