@@ -45,10 +45,10 @@ class _Head(nn.Module):
 class EnsembleActor(Actor):
     """SAC's actor with ``ensemble_size`` heads: the first is the actor's own layers, the others
     ``extra_heads``. Its Gaussian (before the squash) has the mean whose squash is the heads' mean
-    squashed action, and the heads' mean log-std.
+    squashed action, and the heads' mean log-std. The other parameters are SAC's ``Actor``'s; gSDE is not
+    supported.
 
     :param ensemble_size: number of heads, >= 1
-    Other parameters are SAC's ``Actor``'s; gSDE is not supported.
     """
 
     def __init__(self, *args, ensemble_size: int = 3, **kwargs):
@@ -84,10 +84,10 @@ class EnsembleActor(Actor):
 
 
 class EnsembleSACPolicy(MultiInputPolicy):
-    """SAC's ``MultiInputPolicy`` with an :class:`EnsembleActor` (the critics are SAC's own).
+    """SAC's ``MultiInputPolicy`` with an :class:`EnsembleActor` (the critics are SAC's own). The other
+    parameters are ``MultiInputPolicy``'s.
 
     :param ensemble_size: number of actor heads, >= 1
-    Other parameters are ``MultiInputPolicy``'s.
     """
 
     def __init__(self, *args, ensemble_size: int = 3, **kwargs):
