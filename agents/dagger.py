@@ -120,10 +120,15 @@ def rounds_done(run: Path) -> list[dict[str, Any]]:
     return list(yaml.safe_load(path.read_text()).get("rounds", [])) if path.exists() else []
 
 
+def _round_paths(run: Path, round_index: int) -> tuple[Path, Path]:
+    """Where a round's datasets go: its learner's builds, and the refit's own (``accept: better``)."""
+    folder = Path(run) / DAGGER
+    return folder / f"round_{round_index}", folder / f"check_{round_index}"
+
+
 def round_datasets(run: Path, round_index: int) -> list[Path]:
     """The datasets a finished round added to the pool: its learner's builds, and the refit's own if recorded."""
-    folder = Path(run) / DAGGER
-    return [path for path in (folder / f"round_{round_index}", folder / f"check_{round_index}") if path.exists()]
+    return [path for path in _round_paths(run, round_index) if path.exists()]
 
 
 def _expert_acted(episode):
@@ -166,11 +171,10 @@ def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, 
     folder.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
 
-    def builds(name: str, seed: int):
-        """``model`` (saved as ``dagger/<name>.zip``) acts in the round's episodes, the expert labelling."""
-        learner = folder / f"{name}.zip"
+    def builds(learner_name: str, dataset: Path, seed: int):
+        """``model`` (saved as ``dagger/<learner_name>.zip``) acts in the round's episodes, the expert labelling."""
+        learner = folder / f"{learner_name}.zip"
         save_model(model, learner, with_buffer=False)
-        dataset = folder / name.replace("learner", "round")
         recording = record_demos(settings.episodes, {**env_kwargs, **settings.env_kwargs}, seed=seed,
                                  only_success=False, path_or_id=dataset, progress=progress, learner=str(learner),
                                  ray_address=ray_address, overwrite=True, takeover_after=settings.takeover_after)
@@ -179,9 +183,12 @@ def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, 
         model.num_timesteps += recording.transitions
         return recording, episodes
 
-    recording, episodes = builds(f"learner_{round_index}", settings.first_seed(training_seed, round_index))
+    round_data, check_data = _round_paths(run, round_index)
+    recording, episodes = builds(f"learner_{round_index}", round_data,
+                                 settings.first_seed(training_seed, round_index))
     data = to_transitions(pool)
-    before = {k: v.clone() for k, v in model.policy.actor.state_dict().items()}
+    checked = settings.accept == "better"
+    before = {k: v.clone() for k, v in model.policy.actor.state_dict().items()} if checked else None
     seed = training_seed + 1 + round_index
     if settings.refit == "fresh":
         reinitialise_actor(model, seed)
@@ -192,8 +199,9 @@ def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, 
               "expert_steps": _expert_steps(episodes), "pool_transitions": int(len(data["action"])),
               "loss": [round(losses[0], 5), round(losses[-1], 5)]}
     verdict = ""
-    if settings.accept == "better":
-        check, check_episodes = builds(f"check_{round_index}", settings.check_seed(training_seed, round_index))
+    if checked:
+        check, check_episodes = builds(f"check_{round_index}", check_data,
+                                       settings.check_seed(training_seed, round_index))
         score, check_score = _unaided(episodes), _unaided(check_episodes)
         kept = check_score >= score
         if not kept:  # the round's policy stays, weights and all (TD3's target actor with it)
