@@ -153,7 +153,8 @@ def _unaided(episodes: list) -> tuple[int, int]:
 
 
 def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, run: Path, env_kwargs: dict,
-                 training_seed: int, ray_address: str | None = None, progress: bool = True) -> dict[str, Any]:
+                 training_seed: int, ray_address: str | None = None, progress: bool = True,
+                 expert_settings=None) -> dict[str, Any]:
     """One round: ``model`` acts, the expert labels, ``pool`` (Minari episodes) grows by the round's episodes, and
     the actor is cloned on the pool (with ``accept: better``, kept only if its own builds do as well). The
     model's ``num_timesteps`` grows by the learner's steps (the refit's own builds included).
@@ -161,6 +162,7 @@ def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, 
     :param pool: the episodes cloned so far (demonstrations and earlier rounds); extended in place
     :param run: the run folder (the round's files go to ``run/dagger/``)
     :param env_kwargs: the training's environment arguments (the round's ``env_kwargs`` go over them)
+    :param expert_settings: of the labelling expert (:class:`agents.scripted.ExpertSettings`; None: the defaults)
     :return: the round's record, also appended to ``dagger/progress.yml``
     """
     from agents.cloning import clone_actions, demo_labels, reinitialise_actor  # torch
@@ -177,7 +179,8 @@ def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, 
         save_model(model, learner, with_buffer=False)
         recording = record_demos(settings.episodes, {**env_kwargs, **settings.env_kwargs}, seed=seed,
                                  only_success=False, path_or_id=dataset, progress=progress, learner=str(learner),
-                                 ray_address=ray_address, overwrite=True, takeover_after=settings.takeover_after)
+                                 ray_address=ray_address, overwrite=True, takeover_after=settings.takeover_after,
+                                 expert_settings=expert_settings)
         episodes = load_demos(str(dataset))
         pool.extend(episodes)
         model.num_timesteps += recording.transitions

@@ -55,7 +55,7 @@ from agents.distributed import WorkerCache, check_ray_address, ray_map, ray_runt
 from agents.inference import lean
 from agents.policies import load_policy
 from agents.rollout import episode_options, run_episode
-from agents.scripted import ScriptedExpert
+from agents.scripted import ExpertSettings, ScriptedExpert
 from jenga_gym import ENV_ID
 from jenga_gym.extras import require
 from jenga_gym.validation import is_int_in
@@ -267,6 +267,7 @@ class _AttemptSpec:
     policy: Any = None  # None: the scripted expert, made once per worker
     learner: str | None = None  # DAgger: a model file, loaded once per worker
     takeover_after: int = 0
+    expert_settings: ExpertSettings | None = None  # of the scripted expert that acts or labels
 
 
 _WORKER = WorkerCache()  # a Ray worker's environment and expert, reused across its attempts
@@ -277,11 +278,11 @@ def _record_attempt(task: tuple[_AttemptSpec, int]) -> tuple[bool, Any]:
     is not kept)"""
 
     spec, index = task
-    key = (spec.env_id, json.dumps(spec.env_kwargs, sort_keys=True, default=repr))
+    key = (spec.env_id, json.dumps(spec.env_kwargs, sort_keys=True, default=repr), repr(spec.expert_settings))
 
     def make() -> dict:
         base = gym.make(spec.env_id, **spec.env_kwargs)
-        return {"env": _Recorder(base), "expert": ScriptedExpert.for_env(base)}
+        return {"env": _Recorder(base), "expert": ScriptedExpert.for_env(base, spec.expert_settings)}
 
     kept = _WORKER.get(key, make)
     env = kept["env"]
@@ -349,7 +350,7 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
                  policy=None, env_id: str = ENV_ID, noise: float = 0.0,
                  suction_flip: float = 0.0, ray_address: str | None = None,
                  learner: str | os.PathLike | None = None, takeover_after: int = 0,
-                 dataset_id: str | None = None) -> Recording:
+                 dataset_id: str | None = None, expert_settings: ExpertSettings | None = None) -> Recording:
     """Record ``n_episodes`` episodes of the scripted expert (or ``policy``) as a Minari dataset.
 
     :param env_kwargs: keyword arguments of the environment (as ``--env-kwargs``)
@@ -377,6 +378,7 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
         state; not with ``noise`` or ``suction_flip``
     :param takeover_after: with ``learner``, the expert acts after this many steps without a placement, until
         the next one (:class:`LearnerActs`; 0: never)
+    :param expert_settings: the scripted expert's settings (default ``ExpertSettings()``); not with ``policy``
     :param ray_address: run the attempts as Ray tasks there (an :func:`agents.distributed.check_ray_address`
         value; module docstring); the same dataset as without
     :return: what was written (``seeds``: each kept episode's reset seed, also in its episode metadata,
@@ -395,6 +397,10 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
     attempts_cap = n_episodes if not only_success else (max_attempts or max(2 * n_episodes, n_episodes + 20))
     if attempts_cap < n_episodes:
         raise ValueError(f"max_attempts ({max_attempts}) must be >= n_episodes ({n_episodes})")
+    if expert_settings is not None and not isinstance(expert_settings, ExpertSettings):
+        raise TypeError(f"expert_settings must be ExpertSettings or None, got {type(expert_settings).__name__}")
+    if expert_settings is not None and policy is not None:
+        raise ValueError("expert_settings configure the scripted expert: give them without a policy")
     if ray_address is not None:
 
         ray_address = check_ray_address(ray_address)
@@ -407,7 +413,7 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
     given = policy
     learner = None if learner is None else os.path.abspath(learner)  # Ray workers may start elsewhere
     base = gym.make(env_id, **env_kwargs)
-    policy = policy if policy is not None else ScriptedExpert.for_env(base)
+    policy = policy if policy is not None else ScriptedExpert.for_env(base, expert_settings)
     try:
         labeller = _labeller(policy, noise, suction_flip, None if learner is None else load_policy(learner, base),
                           takeover_after)
@@ -419,7 +425,7 @@ def record_demos(n_episodes: int, env_kwargs: dict | None = None, seed: int = 0,
         if ray_address is not None:
             spec = _AttemptSpec(env_id=env_id, env_kwargs=env_kwargs, seed=seed, only_success=only_success,
                                 noise=noise, suction_flip=suction_flip, policy=given, learner=learner,
-                                takeover_after=takeover_after)
+                                takeover_after=takeover_after, expert_settings=expert_settings)
             buffers, seeds, attempts, successes = _record_on_ray(spec, n_episodes, attempts_cap, ray_address,
                                                                  progress)
         else:

@@ -14,8 +14,9 @@ from __future__ import annotations
 import argparse
 import enum
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, fields
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -24,6 +25,7 @@ from agents.video import check_video_path, make_video_env, record_video
 from jenga_gym.envs.jenga_tower import ACTION_SCALES, obs_field
 from jenga_gym.extras import exits_on_missing_extra
 from jenga_gym.kinematics import ArmSpec, inverse_kinematics_toward, q5_for_heading
+from jenga_gym.sim.scene import FeederConfig
 from jenga_gym.tower import TowerLayout
 from jenga_gym.validation import is_finite_number, is_int_in
 
@@ -71,7 +73,11 @@ class ExpertSettings:
         ``approach_height`` before moving sideways (m)
     :param slow_step: largest step in the slow zones (m per control step)
     :param reach_margin: the carry height keeps this far inside the arm's reach (m)
-    :param grasp_headings: tool headings tried relative to a block's long axis, evenly over a half turn
+    :param grasp_headings: ``grasp="balanced"``: tool headings tried relative to a block's long axis,
+        evenly over a half turn
+    :param grasp: how the grasp heading is chosen (:meth:`ScriptedExpert._grasp_offset`): ``"balanced"``
+        (the default, behind every result so far) or ``"continuous"`` (the same balance, never flipped by the
+        feeder's jitter; what a policy cloned in joint mode can copy)
     """
 
     approach_height: float = 0.04
@@ -100,8 +106,23 @@ class ExpertSettings:
     slow_step: float = 0.004
     reach_margin: float = 0.005
     grasp_headings: int = 36
+    grasp: str = "balanced"
 
+    _GRASPS = ("balanced", "continuous")
     _ANGLES = ("pick_yaw", "place_yaw", "placed_yaw")
+
+    @classmethod
+    def from_yaml(cls, entry: Mapping[str, Any] | None) -> ExpertSettings:
+        """The settings a YAML ``expert:`` entry gives (``None``: the defaults); an unknown key is refused."""
+        if entry is None:
+            return cls()
+        if not isinstance(entry, Mapping):
+            raise ValueError(f"expert must be a mapping of ExpertSettings fields, got {entry!r}")
+        known = [f.name for f in fields(cls)]
+        unknown = sorted(set(entry) - set(known))
+        if unknown:
+            raise ValueError(f"unknown expert setting(s) {unknown}; valid: {known}")
+        return cls(**entry)
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -109,6 +130,9 @@ class ExpertSettings:
             if name == "grasp_headings":
                 if not is_int_in(value, 1, 3600):
                     raise ValueError(f"ExpertSettings.grasp_headings must be an int in [1, 3600], got {value!r}")
+            elif name == "grasp":
+                if value not in self._GRASPS:
+                    raise ValueError(f"ExpertSettings.grasp must be one of {list(self._GRASPS)}, got {value!r}")
             elif name == "release_band":
                 band = tuple(value)
                 if not (len(band) == 2 and all(is_finite_number(v) for v in band)
@@ -176,14 +200,17 @@ class ScriptedExpert:
     :param spec: the arm; must be the environment's (:meth:`for_env` reads it), default ``ArmSpec()``
     :param layout: the tower; must be the environment's, default ``TowerLayout()``
     :param settings: distances and tolerances, default ``ExpertSettings()``
+    :param feeder: the pick station; must be the environment's, default ``FeederConfig()``; only
+        ``settings.grasp="continuous"`` reads it
     """
 
     def __init__(self, action_mode: str = "cartesian", spec: ArmSpec | None = None,
-                 layout: TowerLayout | None = None, settings: ExpertSettings | None = None):
+                 layout: TowerLayout | None = None, settings: ExpertSettings | None = None,
+                 feeder: FeederConfig | None = None):
         if action_mode not in ACTION_SCALES:
             raise ValueError(f"action_mode must be one of {sorted(ACTION_SCALES)}, got {action_mode!r}")
         for value, cls, what in ((spec, ArmSpec, "spec"), (layout, TowerLayout, "layout"),
-                                 (settings, ExpertSettings, "settings")):
+                                 (settings, ExpertSettings, "settings"), (feeder, FeederConfig, "feeder")):
             if value is not None and not isinstance(value, cls):
                 raise TypeError(f"{what} must be {cls.__name__} or None, got {type(value).__name__}")
         self.action_mode = action_mode
@@ -191,6 +218,7 @@ class ScriptedExpert:
         self.spec = spec or ArmSpec()
         self.layout = layout or TowerLayout()
         self.settings = settings or ExpertSettings()
+        self.feeder = feeder or FeederConfig()
         self._scale = ACTION_SCALES[action_mode]
         self._block_height = self.layout.block.height
         # Step limits of the tool-space plan, as tuned. Position: the norm of the mode's first three
@@ -205,9 +233,9 @@ class ScriptedExpert:
     @classmethod
     def for_env(cls, env, settings: ExpertSettings | None = None) -> ScriptedExpert:
         """The expert for an environment of ``JengaTower-v0`` (wrapped or not) or a vector
-        environment of them: its action mode, arm and tower."""
+        environment of them: its action mode, arm, tower and feeder."""
         return cls(_env_attribute(env, "action_mode"), _env_attribute(env, "arm"),
-                   _env_attribute(env, "layout"), settings)
+                   _env_attribute(env, "layout"), settings, _env_attribute(env, "feeder"))
 
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
         """Actions for one observation dict or a batch of them (leading axis).
@@ -352,7 +380,21 @@ class ScriptedExpert:
     def _grasp_offset(self, block_yaw: float, slot_yaw: float, q1_pick: float, q1_slot: float) -> float:
         """Tool heading relative to the block's long axis at the pick, chosen so that q5 keeps the
         most margin both at the pick and at the slot (one layer parity needs q5 near 80 deg if
-        the tool simply follows the long axis)."""
+        the tool simply follows the long axis).
+
+        ``"balanced"`` tries ``grasp_headings`` headings and keeps the best. Where the two margins tie
+        (every other layer, with the feeder's block radial) the feeder's yaw jitter flips that choice
+        by about 90 deg of q5, which a cloned policy cannot copy: it averages the two and stalls.
+        ``"continuous"`` splits the turn q5 must make between pick and slot evenly (the same balance,
+        exactly), taking of its half-turn equivalents the one nearest the turn from the feeder's
+        nominal pose, so the jitter moves the grasp smoothly."""
+        if self.settings.grasp == "continuous":
+            turn = (q1_pick - q1_slot) - (block_yaw - slot_yaw)  # q5 at the pick minus q5 at the slot, mod pi
+            fx, fy = self.feeder.position
+            nominal = math.remainder(math.atan2(-fx, fy) - q1_slot - (self.feeder.yaw - slot_yaw), math.pi)
+            turn = nominal + math.remainder(turn - nominal, math.pi)
+            q5_slot = self._q5_centre - turn / 2
+            return math.remainder(math.pi / 2 + q1_slot - q5_slot - slot_yaw, math.pi)
         n = self.settings.grasp_headings
         best, best_margin = 0.0, -math.inf
         for k in range(-(n // 2), n - n // 2):

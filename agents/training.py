@@ -73,7 +73,7 @@ CHECKOUT_HYPERPARAMS = Path(__file__).resolve().parent.parent / "hyperparams"
 DEFAULTS: dict[str, int] = {"n_timesteps": 100_000, "n_envs": 1, "pretrain_epochs": 0, "eval_episodes": 20}
 # Keys of a hyperparameter entry that are not arguments of the algorithm.
 _OWN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "demos", "pretrain_epochs", "torch_threads", "eval_episodes",
-             "hold_actor_steps", "bc_steps", "chain_eval", "dagger")
+             "hold_actor_steps", "bc_steps", "chain_eval", "dagger", "expert")
 
 
 # -- hyperparameters -----------------------------------------------------------------------------
@@ -182,6 +182,7 @@ class TrainConfig:
         if self.run_id is not None and not is_int_in(self.run_id, 1):
             raise ValueError(f"run_id must be an int >= 1, got {self.run_id!r}")
         self.chain_eval  # noqa: B018  (a bad chain_eval entry is refused before a run folder is made)
+        self.expert_settings  # noqa: B018  (so is a bad expert entry)
         if self.dagger.rounds and not (self.demos and self.pretrain_epochs > 0 and self.algo in OFF_POLICY):
             raise ValueError(f"dagger rounds start from a clone: they need demonstrations, pretrain_epochs > 0 and an "
                              f"off-policy algorithm {OFF_POLICY} (got demos {self.demos!r}, pretrain_epochs "
@@ -277,6 +278,14 @@ class TrainConfig:
         return DaggerSettings.from_yaml(self.hyperparams.get("dagger"))
 
     @property
+    def expert_settings(self):
+        """The scripted expert's settings for recording the demonstrations and labelling the DAgger rounds
+        (:class:`agents.scripted.ExpertSettings`), from the YAML's ``expert`` entry (default: the defaults)."""
+        from agents.scripted import ExpertSettings
+
+        return ExpertSettings.from_yaml(self.hyperparams.get("expert"))
+
+    @property
     def anchored(self) -> bool:
         """Whether online training is anchored to the demonstrations."""
         return bool(self.hold_actor_steps or self.bc_steps)
@@ -345,14 +354,15 @@ def demo_entries(demos: str | dict | list | None) -> list[str | dict]:
 
 
 def load_or_record_demos(demos: str | dict | list, env_kwargs: dict, ray_address: str | None = None,
-                         progress: bool = True) -> list:
-    """The demonstration episodes of every dataset of ``demos`` (:func:`demo_entries`), pooled."""
+                         progress: bool = True, expert_settings=None) -> list:
+    """The demonstration episodes of every dataset of ``demos`` (:func:`demo_entries`), pooled; a missing one
+    is recorded by the scripted expert with ``expert_settings`` (:class:`agents.scripted.ExpertSettings`)."""
     return [episode for entry in demo_entries(demos)
-            for episode in _load_or_record_one(entry, env_kwargs, ray_address, progress)]
+            for episode in _load_or_record_one(entry, env_kwargs, ray_address, progress, expert_settings)]
 
 
 def _load_or_record_one(spec: str | dict, env_kwargs: dict, ray_address: str | None = None,
-                        progress: bool = True) -> list:
+                        progress: bool = True, expert_settings=None) -> list:
     """The demonstration episodes of ``spec``: a dataset path, or (from the YAML) ``{path: ...,
     episodes: N, noise: S, suction_flip: P, seed: K, learner: MODEL, env_kwargs: {...}}``, the dataset
     recorded first with those settings (every episode kept, DART noise or DAgger; ``env_kwargs`` over the
@@ -368,7 +378,7 @@ def _load_or_record_one(spec: str | dict, env_kwargs: dict, ray_address: str | N
         record_env = {**env_kwargs, **spec.get("env_kwargs", {})}
         print(f"recording {spec['episodes']} expert episodes into {path} ({record}, env {record_env})", flush=True)
         rec = record_demos(int(spec["episodes"]), record_env, only_success=False, path_or_id=path,
-                           progress=progress, ray_address=ray_address, **record)
+                           progress=progress, ray_address=ray_address, expert_settings=expert_settings, **record)
         print(f"recorded {rec.transitions} transitions, {rec.success_rate:.0%} of the episodes successful", flush=True)
     demos = load_demos(path)
     print(f"demonstrations: {len(demos)} episodes from {path}", flush=True)
@@ -454,7 +464,8 @@ class Experiment:
         from agents.dataset import to_transitions  # Minari: only with demonstrations
 
         start = time.perf_counter()
-        demos = load_or_record_demos(config.demos, config.env_kwargs, config.ray_address, progress=config.progress)
+        demos = load_or_record_demos(config.demos, config.env_kwargs, config.ray_address, progress=config.progress,
+                                     expert_settings=config.expert_settings)
         data = to_transitions(demos)  # once, for the cloning and the anchor
         if not config.resume:
             self._seed_and_clone(demos, data)
@@ -539,7 +550,7 @@ class Experiment:
                 self._pool.extend(load_demos(str(dataset)))
         for r in range(done, settings.rounds):
             dagger_round(self.model, self._pool, settings, r, self.run_folder, config.env_kwargs, config.seed,
-                         config.ray_address, config.progress)
+                         config.ray_address, config.progress, config.expert_settings)
             save_model(self.model, self.model_path, with_buffer=False)
             write_progress(self.run_folder, self.model.num_timesteps)
             self.evaluator.evaluate_at(self.model)

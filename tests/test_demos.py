@@ -28,7 +28,7 @@ from agents.dataset import (
 )
 from agents.demos import build_parser, record_from_argv
 from agents.recording import DEMO_SETTINGS, NoisyPolicy, demo_settings, record_demos
-from agents.scripted import ScriptedExpert
+from agents.scripted import ExpertSettings, ScriptedExpert
 
 torch.set_num_threads(1)
 MAX_LAYERS = 17  # of the single-block task
@@ -401,6 +401,36 @@ def test_recording_on_ray_writes_the_serial_dataset(tmp_path, capsys):
     # The dataset's description (seeds, attempts, successes) is the serial one's too.
     meta = [json.loads((tmp_path / name / "data" / "metadata.json").read_text()) for name in ("serial", "ray")]
     assert meta[0]["description"] == meta[1]["description"]
+
+
+def test_expert_settings_reach_the_recording_expert(tmp_path):
+    # Joint mode from layer 0: the grasp heading of the default expert and of the continuous one differ there.
+    continuous = ExpertSettings(grasp="continuous")
+    settings = {"env_kwargs": {"action_mode": "joint", "start_layers": 0, "steps_per_block": 30},
+                "only_success": False, "progress": False, "seed": 5}
+    rec = record_demos(2, path_or_id=tmp_path / "serial", expert_settings=continuous, **settings)
+    env = gym.make("JengaTower-v0", **settings["env_kwargs"])
+    try:
+        chosen, default = ScriptedExpert.for_env(env, continuous), ScriptedExpert.for_env(env)
+    finally:
+        env.close()
+    differ = 0.0
+    for ep in load_demos(tmp_path / "serial"):
+        obs_t = {k: v[:-1] for k, v in ep.observations.items()}
+        np.testing.assert_array_equal(ep.actions, chosen.predict(obs_t)[0])
+        differ = max(differ, float(np.abs(ep.actions - default.predict(obs_t)[0]).max()))
+    assert differ > 0.1
+    with pytest.raises(ValueError, match="expert_settings configure the scripted expert: give them without a policy"):
+        record_demos(1, path_or_id=tmp_path / "x", policy=chosen, expert_settings=continuous, progress=False)
+    with pytest.raises(TypeError, match="expert_settings must be ExpertSettings or None, got dict"):
+        record_demos(1, path_or_id=tmp_path / "x", expert_settings={"grasp": "continuous"}, progress=False)
+    # On Ray: the workers' expert has the settings too.
+    pytest.importorskip("ray")
+    again = record_demos(2, path_or_id=tmp_path / "ray", ray_address="local:1", expert_settings=continuous,
+                         **settings)
+    assert (again.transitions, again.seeds) == (rec.transitions, rec.seeds)
+    for a, b in zip(load_demos(tmp_path / "serial"), load_demos(tmp_path / "ray"), strict=True):
+        np.testing.assert_array_equal(a.actions, b.actions)
 
 
 # -- DAgger: the learner acts, the expert labels ----------------------------------------------------

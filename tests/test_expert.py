@@ -196,6 +196,7 @@ def test_default_settings_are_the_documented_defaults():
     ("release_band", (0.001,), "release_band must be"),
     ("grasp_headings", 0, r"grasp_headings must be an int in \[1, 3600\]"),
     ("grasp_headings", 3.5, "grasp_headings must be an int"),
+    ("grasp", "smooth", r"grasp must be one of \['balanced', 'continuous'\], got 'smooth'"),
     ("release_xy", True, "release_xy must be a distance"),
 ])
 def test_bad_settings_are_refused(name, value, message):
@@ -203,11 +204,62 @@ def test_bad_settings_are_refused(name, value, message):
         ExpertSettings(**{name: value})
 
 
+def test_settings_from_a_yaml_entry():
+    assert ExpertSettings.from_yaml(None) == ExpertSettings()
+    assert ExpertSettings.from_yaml({"grasp": "continuous"}) == ExpertSettings(grasp="continuous")
+    with pytest.raises(ValueError, match=r"unknown expert setting\(s\) \['grip'\]; valid: \['approach_height'"):
+        ExpertSettings.from_yaml({"grip": "continuous"})
+    with pytest.raises(ValueError, match="expert must be a mapping of ExpertSettings fields, got 'continuous'"):
+        ExpertSettings.from_yaml("continuous")
+
+
+def _pick_q5(expert: ScriptedExpert, slot: int, jitter_yaw: np.ndarray) -> np.ndarray:
+    """q5 (rad) at the pick for the feeder's block at its nominal position turned by each ``jitter_yaw``."""
+    layout, feeder = expert.layout, expert.feeder
+    position, slot_yaw = layout.slot_pose(*layout.slot_of(slot))
+    q1_slot = math.atan2(-position[0], position[1])
+    q1_pick = math.atan2(-feeder.position[0], feeder.position[1])
+    out = []
+    for dyaw in jitter_yaw:
+        block_yaw = feeder.yaw + dyaw
+        grasp = expert._grasp_offset(block_yaw, slot_yaw, q1_pick, q1_slot)
+        q5_pick = expert._folded_q5(block_yaw + grasp, q1_pick)
+        # Both rules balance q5's margins at the pick and at the slot (to the balanced rule's 5 deg steps).
+        assert expert._q5_margin(block_yaw + grasp, q1_pick) == pytest.approx(
+            expert._q5_margin(slot_yaw + grasp, q1_slot), abs=math.radians(5))
+        out.append(q5_pick)
+    return np.array(out)
+
+
+@pytest.mark.parametrize("slot", [0, 4])  # an even layer (the tie) and an odd one
+def test_continuous_grasp_follows_the_feeder_jitter_smoothly(slot):
+    jitter = np.radians(np.linspace(-15.0, 15.0, 121))  # the feeder's default yaw jitter, 0.25 deg apart
+    continuous = _pick_q5(ScriptedExpert("joint", settings=ExpertSettings(grasp="continuous")), slot, jitter)
+    assert np.max(np.abs(np.diff(continuous))) < math.radians(0.5)
+    balanced = _pick_q5(ScriptedExpert("joint"), slot, jitter)
+    if slot == 0:  # the tie: the balanced rule's q5 jumps by about 90 deg inside the jitter
+        assert np.max(np.abs(np.diff(balanced))) > math.radians(80)
+
+
+def test_continuous_expert_builds_an_even_layer_in_joint_mode():
+    env = gym.make(ENV_ID, action_mode="joint", blocks_per_episode=3, start_layers=0)
+    try:
+        expert = ScriptedExpert.for_env(env, ExpertSettings(grasp="continuous"))
+        assert expert.feeder == env.unwrapped.feeder
+        for seed in (0, 1):
+            _, info, terminated, _ = run_episode(env, expert, seed)
+            assert terminated and info["is_success"] and info["blocks_placed"] == 3
+    finally:
+        env.close()
+
+
 def test_bad_constructor_arguments_are_refused():
     with pytest.raises(TypeError, match="settings must be ExpertSettings or None, got dict"):
         ScriptedExpert("cartesian", settings={"approach_height": 0.05})
     with pytest.raises(TypeError, match="spec must be ArmSpec or None, got str"):
         ScriptedExpert("cartesian", spec="long")
+    with pytest.raises(TypeError, match="feeder must be FeederConfig or None, got tuple"):
+        ScriptedExpert("cartesian", feeder=(0.0, 0.3))
 
 
 def test_settings_steer_the_expert():

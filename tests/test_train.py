@@ -862,3 +862,26 @@ def test_a_yaml_may_name_a_policy_class(tmp_path, capsys):
     with pytest.raises(SystemExit) as exc:
         train_from_argv(_args("sac", tmp_path / "bad", _write_yaml(tmp_path / "bad.yml", hp), 60))
     assert exc.value.code == 2 and "cannot import 'agents.ensemble.NoSuchPolicy'" in capsys.readouterr().err
+
+
+def test_the_yaml_expert_entry_records_the_demos_and_labels_the_dagger_rounds(tmp_path, monkeypatch, capsys):
+    from agents import recording
+    from agents.scripted import ExpertSettings
+
+    seen = []
+    real_record = recording.record_demos
+
+    def spy(*args, **kwargs):
+        seen.append(kwargs.get("expert_settings"))
+        return real_record(*args, **kwargs)
+
+    monkeypatch.setattr(recording, "record_demos", spy)
+    demos = {"path": str(tmp_path / "demos"), "episodes": 1, "seed": 0}
+    hp = _tiny_hyperparams("sac", expert={"grasp": "continuous"}, demos=demos, pretrain_epochs=1,
+                           dagger={**_DAGGER, "rounds": 1})
+    train_from_argv(_args("sac", tmp_path, _write_yaml(tmp_path / "sac.yml", hp), 0))
+    assert seen == [ExpertSettings(grasp="continuous")] * 2  # the demonstrations, then the round's labels
+    hp["expert"] = {"grip": "continuous"}
+    with pytest.raises(SystemExit) as exc:
+        train_from_argv(_args("sac", tmp_path / "bad", _write_yaml(tmp_path / "bad.yml", hp), 0))
+    assert exc.value.code == 2 and "unknown expert setting(s) ['grip']" in capsys.readouterr().err

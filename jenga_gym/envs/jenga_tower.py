@@ -242,6 +242,7 @@ class JengaTowerEnv(gym.Env):
         # The scene refreezes the tower once every block is slower than the success definition's rest speed.
         self.scene = JengaScene(self.arm, self.layout, _physics(physics), _feeder(feeder, feeder_jitter_xy,
                                 feeder_jitter_yaw), gui=render_mode == "human", rest_speed=self.criteria.rest_speed)
+        self.feeder = self.scene.feeder  # as the arm and the layout: what an expert built for this env reads
         self.home_q = inverse_kinematics(HOME_TOOL, None, spec=self.arm)
         self.goal_pose = GoalPose(self.arm)
         self.controller = make_controller(action_mode, self.arm, self.goal_pose)
