@@ -29,6 +29,7 @@ from jenga_gym.envs.observation import (
 )
 from jenga_gym.envs.placement import GOAL_SIZE, REWARD_TYPES, PlacementTask, total_reward
 from jenga_gym.kinematics import ArmSpec, UnreachableError, inverse_kinematics
+from jenga_gym.sim.camera import CAMERA_PRESETS, CameraConfig
 from jenga_gym.sim.config import PhysicsConfig
 from jenga_gym.sim.scene import FeederConfig, JengaScene, SceneState
 from jenga_gym.success import CRITERIA
@@ -36,12 +37,16 @@ from jenga_gym.tower import TowerLayout
 from jenga_gym.validation import is_int_in, is_number_in
 
 __all__ = ["JengaTowerEnv", "OBSERVATION_LAYOUT", "OBSERVATION_SLICES", "ACTION_SCALES", "obs_field", "HOME_TOOL",
-           "OBS_SIZE", "GOAL_SIZE"]
+           "OBS_SIZE", "GOAL_SIZE", "OBS_MODES"]
 
 HOME_TOOL = (-0.09, 0.24, 0.30)  # m: where the tool starts, above, between the feeder and the tower
 # ~8.3 s at 24 Hz; the scripted expert takes ~100 steps per block (~111 over the whole build, results/)
 _STEPS_PER_BLOCK = 200
 _MAX_REWARD_WEIGHT = 100.0  # the dense reward's weights are in [0, this]
+OBS_MODES = ("state", "rgb", "depth", "rgbd", "state+rgbd")
+IMAGE_ONLY_MODES = ("rgb", "depth", "rgbd")  # proprioception and images: no block, slot or tower field
+_IMAGES = {"state": (False, False), "rgb": (True, False), "depth": (False, True), "rgbd": (True, True),
+           "state+rgbd": (True, True)}  # (RGB, depth) of each obs_mode
 
 
 class JengaTowerEnv(gym.Env):
@@ -89,6 +94,28 @@ class JengaTowerEnv(gym.Env):
     tower_top                     24    6 slots (target layer, layer below) x (filled,
                                         dx, dy, dz of the block from its slot (m))
     ============================  ====  ===================================================
+
+    **Camera observations** (``obs_mode``). ``"state"`` (the default) is the table above. The others add
+    uint8 images, channels last (the layout of SB3's ``MultiInputPolicy``), of every camera of ``cameras``:
+    ``<name>_rgb`` ``Box(0, 255, (height, width, 3))`` and ``<name>_depth`` ``Box(0, 255, (height, width, 1))``,
+    depth along the optical axis, linear between the camera's clipping planes:
+    ``depth_m = near + value (far - near) / 255`` (``jenga_gym.sim.camera.decode_depth``).
+
+    ==============  ===================================================================
+    obs_mode        ``observation`` and images
+    ==============  ===================================================================
+    ``state``       every field above; no image
+    ``rgb``         proprioception only: the fields from ``joint_angles`` to
+                    ``suction_on_held`` (27 values); RGB
+    ``depth``       proprioception; depth
+    ``rgbd``        proprioception; RGB and depth
+    ``state+rgbd``  every field; RGB and depth
+    ==============  ===================================================================
+
+    The cameras: ``"scene"``, fixed, looking at the arm, the feeder and the tower (84 x 84, depth 0.3-1.3 m),
+    and ``"wrist"``, on the tool beside the cup, looking along it (84 x 84, depth 0.02-0.52 m). Each is
+    configurable (``jenga_gym.sim.camera.CameraConfig``); ``env.unwrapped.sensor_params()`` gives their
+    intrinsics and extrinsics (OpenCV convention) at the current step. The goals stay in every mode, for HER.
 
     ``achieved_goal`` is the current block's ``(x, y, z, cos 2 yaw, sin 2 yaw, settled)`` with
     ``settled`` 1 when it is unheld and at rest and no other tower block moved > 5 mm;
@@ -182,6 +209,13 @@ class JengaTowerEnv(gym.Env):
     end_when_disturbed    end the episode (a failure) once the tower has stayed disturbed
                           for this many control steps; default 0: never (it runs to its
                           time limit, as before)
+    obs_mode              ``"state"`` (default), ``"rgb"``, ``"depth"``, ``"rgbd"`` or
+                          ``"state+rgbd"`` (camera observations, above)
+    cameras               the cameras of an image mode: a list of preset names (``"scene"``,
+                          ``"wrist"``), ``CameraConfig`` objects or dicts of their fields
+                          (over the preset of their ``name``); default ``["scene"]``
+    camera_renderer       ``"auto"`` (default: EGL when a GPU render node is present, else
+                          PyBullet's TinyRenderer), ``"tiny"`` or ``"egl"``
     ====================  ===========================================================
 
     Every argument but ``arm`` and ``layout`` has a JSON form (a string, a number, a list or a
@@ -212,6 +246,9 @@ class JengaTowerEnv(gym.Env):
         dense_yaw_weight: float = 0.01,
         dense_reach_weight: float = 0.5,
         end_when_disturbed: int = 0,
+        obs_mode: str = "state",
+        cameras: tuple[str | CameraConfig | dict[str, Any], ...] = ("scene",),
+        camera_renderer: str = "auto",
         spec: ArmSpec | None = None,
     ):
         if spec is not None:
@@ -225,7 +262,7 @@ class JengaTowerEnv(gym.Env):
             self.layout, action_mode=action_mode, blocks_per_episode=blocks_per_episode, start_layers=start_layers,
             reward_type=reward_type, render_mode=render_mode, steps_per_block=steps_per_block,
             render_size=render_size, start_held=start_held, dense_yaw_weight=dense_yaw_weight,
-            dense_reach_weight=dense_reach_weight, end_when_disturbed=end_when_disturbed)
+            dense_reach_weight=dense_reach_weight, end_when_disturbed=end_when_disturbed, obs_mode=obs_mode)
         self.action_mode = action_mode
         self.blocks_per_episode = int(blocks_per_episode)
         self.start_layers = start_layers
@@ -249,17 +286,26 @@ class JengaTowerEnv(gym.Env):
         self.end_when_disturbed = int(end_when_disturbed)
         self.task = PlacementTask(self.layout, self.criteria, self.blocks_per_episode, reward_type,
                                   self.dense_yaw_weight, self.dense_reach_weight, self.end_when_disturbed)
-        self.observation_builder = ObservationBuilder()
+        self.obs_mode = obs_mode
+        self._images = dict(zip(("rgb", "depth"), _IMAGES[obs_mode], strict=True))
+        self.cameras = _cameras(cameras) if obs_mode != "state" else ()
+        if self.cameras:
+            self.scene.attach_cameras(self.cameras, camera_renderer)
+        self.observation_builder = ObservationBuilder(proprioception_only=obs_mode in IMAGE_ONLY_MODES)
         self._scale = self.controller.scale
         self.action_space = spaces.Box(-1.0, 1.0, shape=(len(self._scale) + 1,), dtype=np.float32)
         goal_box = spaces.Box(-np.inf, np.inf, shape=(GOAL_SIZE,), dtype=np.float32)
-        self.observation_space = spaces.Dict(
-            {
-                "observation": spaces.Box(-np.inf, np.inf, shape=(self.observation_builder.size,), dtype=np.float32),
-                "achieved_goal": goal_box,
-                "desired_goal": goal_box,
-            }
-        )
+        keys = {
+            "observation": spaces.Box(-np.inf, np.inf, shape=(self.observation_builder.size,), dtype=np.float32),
+            "achieved_goal": goal_box,
+            "desired_goal": goal_box,
+        }
+        for camera in self.cameras:  # uint8, channels last: SB3's CombinedExtractor gives each its CNN
+            for kind, channels in (("rgb", 3), ("depth", 1)):
+                if self._images[kind]:
+                    shape = (camera.height, camera.width, channels)
+                    keys[f"{camera.name}_{kind}"] = spaces.Box(0, 255, shape, np.uint8)
+        self.observation_space = spaces.Dict(keys)
         self._reset_done = False
 
     @property
@@ -404,9 +450,21 @@ class JengaTowerEnv(gym.Env):
         state = self._state
         goal_position, goal_yaw = self.goal_pose(state.joint_goal)
         readings = Readings(state, self.task, goal_position, goal_yaw)
-        return {"observation": self.observation_builder.build(readings),
-                "achieved_goal": self.task.achieved_goal(state, settled),
-                "desired_goal": self.task.desired_goal()}
+        obs = {"observation": self.observation_builder.build(readings),
+               "achieved_goal": self.task.achieved_goal(state, settled),
+               "desired_goal": self.task.desired_goal()}
+        if self.cameras:
+            obs.update(self.scene.camera_images(state, **self._images))
+        return obs
+
+    def sensor_params(self) -> dict[str, dict[str, np.ndarray]]:
+        """Each camera's intrinsics and extrinsics now (the wrist camera's move with the tool), as
+        :meth:`jenga_gym.sim.camera.CameraRig.params` gives them; empty with ``obs_mode="state"``."""
+        if not self.cameras:
+            return {}
+        if not self._reset_done:
+            raise RuntimeError("sensor_params() needs reset() first: the wrist camera's pose comes from the arm's")
+        return self.scene.cameras.params(self._state.tool_position, self._state.tool_quaternion)
 
 
 def _checked_arguments(layout: TowerLayout, **kw: Any) -> dict[str, Any]:
@@ -439,6 +497,8 @@ def _checked_arguments(layout: TowerLayout, **kw: Any) -> dict[str, Any]:
         raise ValueError(f"render_size must be (width, height) with ints in [16, 4096], got {size!r}")
     if not is_number_in(kw["start_held"], 0.0, 1.0):
         raise ValueError(f"start_held must be a probability in [0, 1], got {kw['start_held']!r}")
+    if kw["obs_mode"] not in OBS_MODES:
+        raise ValueError(f"obs_mode must be one of {list(OBS_MODES)}, got {kw['obs_mode']!r}")
     for name in ("dense_yaw_weight", "dense_reach_weight"):
         if not is_number_in(kw[name], 0.0, _MAX_REWARD_WEIGHT):
             raise ValueError(f"{name} must be a number in [0, {_MAX_REWARD_WEIGHT:g}], got {kw[name]!r}")
@@ -459,6 +519,31 @@ def _feeder(value: Any, jitter_xy: float | None, jitter_yaw: float | None) -> Fe
         value, FeederConfig, "feeder", "None, a FeederConfig or a dict of its fields")
     jitter = {"jitter_xy": jitter_xy, "jitter_yaw": jitter_yaw}
     return dataclasses.replace(feeder, **{k: v for k, v in jitter.items() if v is not None})
+
+
+def _cameras(value: Any) -> tuple[CameraConfig, ...]:
+    """The ``cameras`` argument as CameraConfigs: each a preset's name (``"scene"``, ``"wrist"``), a CameraConfig,
+    or a dict of its fields (over the preset of its ``name``, if there is one)."""
+    if isinstance(value, str | CameraConfig | dict):
+        value = (value,)
+    if not isinstance(value, list | tuple) or not value:
+        raise ValueError(f"cameras must be a non-empty list of camera names {sorted(CAMERA_PRESETS)}, CameraConfigs "
+                         f"or dicts of their fields, got {value!r}")
+    out = []
+    for camera in value:
+        if isinstance(camera, str):
+            if camera not in CAMERA_PRESETS:
+                raise ValueError(f"unknown camera {camera!r}; the presets are {sorted(CAMERA_PRESETS)}")
+            camera = CAMERA_PRESETS[camera]
+        elif isinstance(camera, dict):
+            base = CAMERA_PRESETS.get(camera.get("name"), CameraConfig(name=camera.get("name", "scene")))
+            camera = _config({**dataclasses.asdict(base), **camera}, CameraConfig, "a camera",
+                             "a CameraConfig or a dict of its fields")
+        elif not isinstance(camera, CameraConfig):
+            raise ValueError(f"a camera must be a name {sorted(CAMERA_PRESETS)}, a CameraConfig or a dict of its "
+                             f"fields, got {camera!r}")
+        out.append(camera)
+    return tuple(out)
 
 
 def _config(value: Any, cls: type, name: str, accepted: str) -> Any:

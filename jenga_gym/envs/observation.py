@@ -17,8 +17,8 @@ from jenga_gym.envs.placement import PlacementTask
 from jenga_gym.sim.scene import SceneState
 from jenga_gym.success import block_yaw
 
-__all__ = ["OBSERVATION_LAYOUT", "OBSERVATION_SLICES", "OBS_SIZE", "TOP_SLOTS", "obs_field", "Readings",
-           "ObservationBuilder"]
+__all__ = ["OBSERVATION_LAYOUT", "OBSERVATION_SLICES", "OBS_SIZE", "PROPRIOCEPTION_FIELDS", "PROPRIOCEPTION_SIZE",
+           "TOP_SLOTS", "obs_field", "Readings", "ObservationBuilder"]
 
 TOP_SLOTS = 6  # the target's layer and the one below it, as seen in the observation
 
@@ -48,6 +48,12 @@ for _name, _size in OBSERVATION_LAYOUT:
     OBSERVATION_SLICES[_name] = slice(_offset, _offset + _size)
     _offset += _size
 OBS_SIZE = _offset
+# What the arm senses of itself: the layout's first fields, so obs_field reads them in either vector. The
+# image-only observation modes keep these and drop every block, slot and tower field.
+PROPRIOCEPTION_FIELDS = ("joint_angles", "joint_velocities", "joint_goal", "tool_position", "tool_yaw_cos_sin",
+                         "target_tool_position", "target_tool_yaw_cos_sin", "suction_on_held")
+assert tuple(name for name, _ in OBSERVATION_LAYOUT[:len(PROPRIOCEPTION_FIELDS)]) == PROPRIOCEPTION_FIELDS
+PROPRIOCEPTION_SIZE = OBSERVATION_SLICES[PROPRIOCEPTION_FIELDS[-1]].stop
 
 
 def obs_field(observation: np.ndarray, name: str) -> np.ndarray:
@@ -132,15 +138,18 @@ assert tuple(FIELDS) == tuple(name for name, _ in OBSERVATION_LAYOUT)
 
 class ObservationBuilder:
     """The ``observation`` vector: each field of ``OBSERVATION_LAYOUT`` from its function in ``FIELDS``,
-    filled in float64 and made float32 once (as one concatenation would)."""
+    filled in float64 and made float32 once (as one concatenation would).
 
-    size = OBS_SIZE
+    :param proprioception_only: only the :data:`PROPRIOCEPTION_FIELDS` (the image-only observation modes)
+    """
 
-    def __init__(self) -> None:
-        self._fields = [(OBSERVATION_SLICES[name], fill) for name, fill in FIELDS.items()]
+    def __init__(self, proprioception_only: bool = False) -> None:
+        names = PROPRIOCEPTION_FIELDS if proprioception_only else tuple(FIELDS)
+        self.size = PROPRIOCEPTION_SIZE if proprioception_only else OBS_SIZE
+        self._fields = [(OBSERVATION_SLICES[name], FIELDS[name]) for name in names]
 
     def build(self, readings: Readings) -> np.ndarray:
-        observation = np.empty(OBS_SIZE)
+        observation = np.empty(self.size)
         for where, fill in self._fields:
             observation[where] = fill(readings)
         return observation.astype(np.float32)

@@ -10,6 +10,7 @@ import numpy as np
 from jenga_gym.kinematics import ArmSpec
 from jenga_gym.sim.arm import Arm
 from jenga_gym.sim.blocks import Blocks
+from jenga_gym.sim.camera import CameraConfig, CameraRig
 from jenga_gym.sim.config import PhysicsConfig
 from jenga_gym.sim.suction import Suction
 from jenga_gym.sim.world import World
@@ -132,6 +133,7 @@ class JengaScene:
         self.settling = False
         self.tower_blocks: set[int] = set()  # placed blocks: the only ones ever frozen
         self._guard_start = np.zeros((0, 3))  # block positions at the last top-only wake
+        self.cameras: CameraRig | None = None  # of the observation; attach_cameras sets them
 
     # -- episode set-up -------------------------------------------------------------------
     def reset(self, rng: np.random.Generator, built_blocks: int, arm_q: np.ndarray) -> None:
@@ -224,6 +226,15 @@ class JengaScene:
     def render(self, width: int, height: int) -> np.ndarray:
         """An RGB frame (height, width, 3) of the scene's camera."""
         return self.world.render(width, height)
+
+    def attach_cameras(self, cameras: tuple[CameraConfig, ...], renderer: str = "auto") -> CameraRig:
+        """The cameras of the observation (:mod:`jenga_gym.sim.camera`), rendered by :meth:`camera_images`."""
+        self.cameras = CameraRig(self.world.client, cameras, renderer)
+        return self.cameras
+
+    def camera_images(self, state: SceneState, rgb: bool, depth: bool) -> dict[str, np.ndarray]:
+        """Every attached camera's images of the scene as ``state`` has it (the wrist camera follows its tool)."""
+        return self.cameras.render(state.tool_position, state.tool_quaternion, rgb, depth)
 
     # -- stepping -------------------------------------------------------------------------
     def step(self, q_goal: np.ndarray, suction_on: bool) -> None:
@@ -360,4 +371,6 @@ class JengaScene:
         self.blocks.freeze(np.flatnonzero(below))
 
     def close(self) -> None:
+        if self.cameras is not None:
+            self.cameras.close()
         self.world.close()

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import math
 import os
 
 import numpy as np
 import pybullet as p
 
+from jenga_gym.sim.camera import SCENE_CAMERA
 from jenga_gym.sim.config import PhysicsConfig
 
 __all__ = ["World", "Camera"]
@@ -23,7 +25,7 @@ class Camera:
     :param fov: vertical field of view (deg)
     """
 
-    def __init__(self, eye=(0.42, 0.72, 0.42), target=(-0.07, 0.20, 0.20), fov: float = 46.0):
+    def __init__(self, eye=SCENE_CAMERA.eye, target=SCENE_CAMERA.target, fov: float = math.degrees(SCENE_CAMERA.fov)):
         self.view = p.computeViewMatrix(eye, target, (0, 0, 1))
         self.fov = fov
 
