@@ -159,7 +159,8 @@ def test_sb3_builds_a_cnn_per_image_key():
 
 
 @pytest.mark.parametrize("kwargs, message", [
-    ({"obs_mode": "pixels"}, r"obs_mode must be one of \['state', 'rgb', 'depth', 'rgbd', 'state\+rgbd'\], got 'pixels'"),
+    ({"obs_mode": "pixels"},
+     r"obs_mode must be one of \['state', 'rgb', 'depth', 'rgbd', 'state\+rgbd'\], got 'pixels'"),
     ({"obs_mode": "rgb", "cameras": ["top"]}, r"unknown camera 'top'; the presets are \['scene', 'wrist'\]"),
     ({"obs_mode": "rgb", "cameras": []}, "cameras must be a non-empty list"),
     ({"obs_mode": "rgb", "cameras": ["scene", "scene"]}, r"camera names must be distinct, got \['scene', 'scene'\]"),
