@@ -69,7 +69,7 @@ from minari.storage import get_dataset_path
 
 __all__ = ["INFO_KEYS", "NAMESPACE", "is_dataset_id", "check_dataset_id", "folder_dataset_id", "dataset_id_for",
            "check_destination", "write_dataset", "open_dataset", "load_demos", "episode_metadata", "episode_seeds",
-           "as_episodes", "to_transitions"]
+           "as_episodes", "fit_observations", "to_transitions"]
 
 NAMESPACE = "jenga"  # of the dataset id of a folder (module docstring)
 
@@ -262,6 +262,36 @@ def episode_seeds(path_or_id: str | os.PathLike, root: str | os.PathLike | None 
 def as_episodes(demos, root: str | os.PathLike | None = None) -> list:
     """``demos`` as a list of episodes: loaded when it is a dataset's path or id, else as given."""
     return load_demos(demos, root) if isinstance(demos, (str, os.PathLike)) else list(demos)
+
+
+def fit_observations(episodes: list, space) -> list:
+    """Episodes recorded with more observation than a model sees, cut to its Dict ``space``: only its keys, and a
+    state ``observation`` vector cut to the proprioception when ``space`` has only that (an image-only
+    ``obs_mode``). A camera policy's demonstrations are recorded with ``obs_mode="state+rgbd"``, since the
+    scripted expert reads the state. Episodes that fit already are returned as they are.
+
+    :raise ValueError: a key of ``space`` the episodes lack, or an ``observation`` that cannot be cut to it
+    """
+    import dataclasses
+
+    from jenga_gym.envs.observation import PROPRIOCEPTION_SIZE
+
+    keys = list(space.spaces)
+    out = []
+    for ep in episodes:
+        missing = sorted(set(keys) - set(ep.observations))
+        if missing:
+            raise ValueError(f"the demonstrations have no {missing} in their observations (they have "
+                             f"{sorted(ep.observations)}): record them with the model's obs_mode, or 'state+rgbd'")
+        observations = {k: ep.observations[k] for k in keys}
+        size, wanted = observations["observation"].shape[-1], space["observation"].shape[-1]
+        if size != wanted:
+            if wanted != PROPRIOCEPTION_SIZE:
+                raise ValueError(f"demonstration observations of {size} values do not fit the model's {wanted}")
+            observations["observation"] = observations["observation"][..., :PROPRIOCEPTION_SIZE]
+        same = observations.keys() == ep.observations.keys() and size == wanted
+        out.append(ep if same else dataclasses.replace(ep, observations=observations))
+    return out
 
 
 def to_transitions(demos) -> dict[str, Any]:

@@ -22,7 +22,7 @@ import numpy as np
 
 from agents.cli import EnvKwargsAction
 from agents.video import check_video_path, make_video_env, record_video
-from jenga_gym.envs.jenga_tower import ACTION_SCALES, obs_field
+from jenga_gym.envs.jenga_tower import ACTION_SCALES, OBS_SIZE, obs_field
 from jenga_gym.extras import exits_on_missing_extra
 from jenga_gym.kinematics import ArmSpec, inverse_kinematics_toward, q5_for_heading
 from jenga_gym.sim.scene import FeederConfig
@@ -244,6 +244,9 @@ class ScriptedExpert:
         """
         obs = observation["observation"] if isinstance(observation, dict) else observation
         obs = np.asarray(obs, dtype=np.float64)
+        if obs.shape[-1] != OBS_SIZE:
+            raise ValueError(f"the scripted expert reads the state observation ({OBS_SIZE} values), this one has "
+                             f"{obs.shape[-1]}: an image-only obs_mode? 'state+rgbd' has the state and the images")
         self.phases = []
         if obs.ndim == 1:
             return self._act(obs), state

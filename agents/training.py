@@ -461,11 +461,12 @@ class Experiment:
         # A resumed run needs them only for the anchor or DAgger rounds.
         if not config.demos or not (config.anchored or config.dagger.rounds or not config.resume):
             return []
-        from agents.dataset import to_transitions  # Minari: only with demonstrations
+        from agents.dataset import fit_observations, to_transitions  # Minari: only with demonstrations
 
         start = time.perf_counter()
         demos = load_or_record_demos(config.demos, config.env_kwargs, config.ray_address, progress=config.progress,
                                      expert_settings=config.expert_settings)
+        demos = fit_observations(demos, self.model.observation_space)  # a camera policy's, recorded with the state
         data = to_transitions(demos)  # once, for the cloning and the anchor
         if not config.resume:
             self._seed_and_clone(demos, data)

@@ -36,7 +36,7 @@ def test_every_image_mode_passes_check_env_with_its_keys(mode):
         assert set(obs) == expected == set(env.observation_space.spaces)
         assert obs["observation"].shape == ((OBS_SIZE,) if mode.startswith("state") else (PROPRIOCEPTION_SIZE,))
         for key in expected - {"observation", "achieved_goal", "desired_goal"}:
-            assert obs[key].dtype == np.uint8 and obs[key].shape == (84, 84, 3 if key.endswith("rgb") else 1)
+            assert obs[key].dtype == np.uint8 and obs[key].shape == (3 if key.endswith("rgb") else 1, 84, 84)
             assert obs[key].std() > 1.0, f"{key} is blank"
     finally:
         env.close()
@@ -97,7 +97,7 @@ def test_a_pixel_and_its_depth_give_the_point_in_the_world(camera):
         in_camera = params["extrinsic_cv"] @ np.append(top, 1.0)
         u, v, _ = params["intrinsic_cv"] @ (in_camera[:3] / in_camera[2])
         assert 0 <= u < config.width and 0 <= v < config.height, (u, v)
-        depth = decode_depth(obs[f"{camera}_depth"][..., 0], config)
+        depth = decode_depth(obs[f"{camera}_depth"][0], config)
         near = depth[int(round(v)) - 1:int(round(v)) + 2, int(round(u)) - 1:int(round(u)) + 2]
         assert np.abs(near - in_camera[2]).min() < 2 * config.depth_step, (near, in_camera[2])
         # cam2world_gl is the inverse of the OpenCV extrinsic up to the axes' flip.
@@ -115,8 +115,8 @@ def test_the_scene_cameras_depth_puts_the_table_at_z_0():
     try:
         obs, _ = env.reset(seed=0)
         params, config = env.unwrapped.sensor_params()["scene"], env.unwrapped.cameras[0]
-        depth = decode_depth(obs["scene_depth"][..., 0], config).astype(np.float64)
-        v, u = np.nonzero(obs["scene_depth"][..., 0] < 255)  # not the background
+        depth = decode_depth(obs["scene_depth"][0], config).astype(np.float64)
+        v, u = np.nonzero(obs["scene_depth"][0] < 255)  # not the background
         K = params["intrinsic_cv"]
         z = depth[v, u]
         points = np.stack([(u - K[0, 2]) / K[0, 0] * z, (v - K[1, 2]) / K[1, 1] * z, z, np.ones_like(z)])
@@ -150,6 +150,7 @@ def test_sb3_builds_a_cnn_per_image_key():
     env = gym.make("JengaTower-v0", obs_mode="rgbd", camera_renderer="tiny")
     try:
         model = SAC("MultiInputPolicy", env, buffer_size=10, device="cpu", seed=0)
+        assert model.observation_space == env.observation_space  # channels first: no VecTransposeImage
         extractors = model.policy.actor.features_extractor.extractors
         assert isinstance(extractors["scene_rgb"], NatureCNN) and isinstance(extractors["scene_depth"], NatureCNN)
         obs, _ = env.reset(seed=0)
@@ -181,7 +182,7 @@ def test_a_camera_dict_goes_over_its_preset():
         (camera,) = env.unwrapped.cameras
         assert (camera.width, camera.height, camera.mount, camera.near) == (64, 48, "tool", WRIST_CAMERA.near)
         obs, _ = env.reset(seed=0)
-        assert obs["wrist_rgb"].shape == (48, 64, 3)
+        assert obs["wrist_rgb"].shape == (3, 48, 64)
         K = env.unwrapped.sensor_params()["wrist"]["intrinsic_cv"]
         assert K[1, 1] == pytest.approx(24 / math.tan(WRIST_CAMERA.fov / 2)) and K[0, 2] == 31.5
     finally:

@@ -885,3 +885,27 @@ def test_the_yaml_expert_entry_records_the_demos_and_labels_the_dagger_rounds(tm
     with pytest.raises(SystemExit) as exc:
         train_from_argv(_args("sac", tmp_path / "bad", _write_yaml(tmp_path / "bad.yml", hp), 0))
     assert exc.value.code == 2 and "unknown expert setting(s) ['grip']" in capsys.readouterr().err
+
+
+def test_a_camera_policy_clones_demonstrations_recorded_with_the_state(tmp_path, capsys):
+    # The expert reads the state, so a camera policy's demonstrations are recorded with obs_mode
+    # "state+rgbd"; the image-only model sees the proprioception and the images of them.
+    camera = [{"name": "scene", "width": 40, "height": 40}]  # NatureCNN's smallest input is 36 px
+    demos = {"path": str(tmp_path / "pixels"), "episodes": 1, "seed": 0,
+             "env_kwargs": {"obs_mode": "state+rgbd", "cameras": camera}}
+    hp = _tiny_hyperparams("sac", demos=demos, pretrain_epochs=1)
+    hp["env_kwargs"] = {**hp["env_kwargs"], "obs_mode": "rgbd", "cameras": camera, "camera_renderer": "tiny"}
+    hp["policy_kwargs"] = {"net_arch": [32, 32]}  # SB3's CombinedExtractor: a CNN per image (JengaFeatures reads state)
+    run = train_from_argv(_args("sac", tmp_path, _write_yaml(tmp_path / "pixels.yml", hp), 0))
+    assert "policy pretrained for 1 epochs" in capsys.readouterr().out
+    model = load_model(run / f"{ENV}.zip")
+    assert model.observation_space["observation"].shape == (27,)
+    assert set(model.policy.actor.features_extractor.extractors) >= {"scene_rgb", "scene_depth"}
+    # The expert cannot record in the image-only mode, and state demonstrations lack the images.
+    for name, env_kwargs, message in (
+            ("image_only", {}, "the scripted expert reads the state observation (73 values), this one has 27"),
+            ("state", {"obs_mode": "state"}, "the demonstrations have no ['scene_depth', 'scene_rgb']")):
+        hp["demos"] = {**demos, "path": str(tmp_path / name), "env_kwargs": env_kwargs}
+        with pytest.raises(SystemExit) as exc:
+            train_from_argv(_args("sac", tmp_path / f"{name}_runs", _write_yaml(tmp_path / f"{name}.yml", hp), 0))
+        assert exc.value.code == 2 and message in capsys.readouterr().err

@@ -96,8 +96,9 @@ class JengaTowerEnv(gym.Env):
     ============================  ====  ===================================================
 
     **Camera observations** (``obs_mode``). ``"state"`` (the default) is the table above. The others add
-    uint8 images, channels last (the layout of SB3's ``MultiInputPolicy``), of every camera of ``cameras``:
-    ``<name>_rgb`` ``Box(0, 255, (height, width, 3))`` and ``<name>_depth`` ``Box(0, 255, (height, width, 1))``,
+    uint8 images, channels first (the layout SB3's CNNs take, with no transposing wrapper), of every camera of
+    ``cameras``: ``<name>_rgb`` ``Box(0, 255, (3, height, width))`` and ``<name>_depth``
+    ``Box(0, 255, (1, height, width))``,
     depth along the optical axis, linear between the camera's clipping planes:
     ``depth_m = near + value (far - near) / 255`` (``jenga_gym.sim.camera.decode_depth``).
 
@@ -300,10 +301,10 @@ class JengaTowerEnv(gym.Env):
             "achieved_goal": goal_box,
             "desired_goal": goal_box,
         }
-        for camera in self.cameras:  # uint8, channels last: SB3's CombinedExtractor gives each its CNN
+        for camera in self.cameras:  # uint8, channels first: SB3's CombinedExtractor gives each its CNN as is
             for kind, channels in (("rgb", 3), ("depth", 1)):
                 if self._images[kind]:
-                    shape = (camera.height, camera.width, channels)
+                    shape = (channels, camera.height, camera.width)
                     keys[f"{camera.name}_{kind}"] = spaces.Box(0, 255, shape, np.uint8)
         self.observation_space = spaces.Dict(keys)
         self._reset_done = False

@@ -3,7 +3,8 @@
 A :class:`CameraConfig` says where a camera is and what it sees; :class:`CameraRig` renders every camera of
 an environment from the PyBullet client, with the TinyRenderer (no display, no GPU) or EGL.
 
-Depth is stored as uint8, linear in metres between the camera's clipping planes (the layout SB3's CNN takes):
+Images are uint8, channels first (the layout SB3's CNNs take, so no wrapper transposes them). Depth is linear
+in metres between the camera's clipping planes:
 ``depth_m = near + value / 255 * (far - near)``; 255 also stands for anything at ``far`` or beyond (the
 background). :meth:`CameraRig.params` gives each camera's intrinsics and extrinsics, in OpenCV's convention
 (x right, y down, z forward) as ManiSkill names them, so a pixel and its depth give a point in frame {0}.
@@ -162,8 +163,8 @@ class CameraRig:
 
     def render(self, tool_position: np.ndarray, tool_quaternion: np.ndarray,
                rgb: bool = True, depth: bool = True) -> dict[str, np.ndarray]:
-        """``{name}_rgb`` (height, width, 3) and ``{name}_depth`` (height, width, 1) uint8 images of every
-        camera, as asked."""
+        """``{name}_rgb`` (3, height, width) and ``{name}_depth`` (1, height, width) uint8 images of every
+        camera, as asked: channels first, as SB3's CNNs take them (no transposing wrapper)."""
         out = {}
         for camera in self.cameras:
             view = self.view_matrix(camera, tool_position, tool_quaternion)
@@ -172,10 +173,11 @@ class CameraRig:
                                                       flags=p.ER_NO_SEGMENTATION_MASK, physicsClientId=self.client)
             shape = (camera.height, camera.width)
             if rgb:
-                out[f"{camera.name}_rgb"] = np.asarray(rgba, dtype=np.uint8).reshape(*shape, 4)[..., :3].copy()
+                rgba = np.asarray(rgba, dtype=np.uint8).reshape(*shape, 4)
+                out[f"{camera.name}_rgb"] = np.ascontiguousarray(rgba[..., :3].transpose(2, 0, 1))
             if depth:
                 out[f"{camera.name}_depth"] = self._encode_depth(np.asarray(zbuffer, np.float64).reshape(shape),
-                                                                 camera)[..., None]
+                                                                 camera)[None]
         return out
 
     @staticmethod
