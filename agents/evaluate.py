@@ -38,6 +38,7 @@ from agents.rollout import EpisodeResult, episode_options, run_episode
 from agents.stats import wilson_interval
 from agents.video import make_video_env, record_video
 from jenga_gym import ENV_ID
+from jenga_gym.envs.jenga_tower import IMAGE_ONLY_MODES
 from jenga_gym.extras import exits_on_missing_extra
 
 __all__ = ["EpisodeResult", "run_episode", "evaluate", "summarize", "write_outputs", "wilson_interval", "main"]
@@ -94,7 +95,7 @@ def evaluate(policies: list[str], env_kwargs: dict | None = None, episodes: int 
         raise ValueError(f"n_envs ({n_envs}) and ray_address ({ray_address!r}) are exclusive: Ray gives each "
                          f"episode its own CPU")
     _check_policies(policies, env_id, env_kwargs, algo)
-    tasks = [(spec, _policy_source(spec), algo, env_id, env_kwargs, seed + i, i)
+    tasks = [(spec, _policy_source(spec), algo, env_id, _env_kwargs_of(spec, env_kwargs), seed + i, i)
              for spec in policies for i in range(episodes)]
     results: dict[str, list[EpisodeResult]] = {spec: [] for spec in policies}
     if ray_address is not None:
@@ -120,14 +121,23 @@ def evaluate(policies: list[str], env_kwargs: dict | None = None, episodes: int 
     return results
 
 
+def _env_kwargs_of(spec: str, env_kwargs: dict) -> dict:
+    """The environment a policy acts in: the given one, except that the scripted expert, which reads the
+    state, sees an image-only ``obs_mode``'s episodes through the state (the cameras change no physics, so
+    the episodes and the success metric are the same)."""
+    if spec == "scripted" and env_kwargs.get("obs_mode", "state") in IMAGE_ONLY_MODES:
+        return {**env_kwargs, "obs_mode": "state"}
+    return env_kwargs
+
+
 def _check_policies(policies: list[str], env_id: str, env_kwargs: dict, algo: str | None) -> None:
     """Fail before the long run: every policy must load for this environment."""
-    env = gym.make(env_id, **env_kwargs)
-    try:
-        for spec in policies:
+    for spec in policies:
+        env = gym.make(env_id, **_env_kwargs_of(spec, env_kwargs))
+        try:
             load_policy(spec, env, algo)
-    finally:
-        env.close()
+        finally:
+            env.close()
 
 
 def _progress(total: int, enabled: bool):

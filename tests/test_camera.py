@@ -200,3 +200,15 @@ def test_a_camera_dict_goes_over_its_preset():
 def test_bad_camera_configs_are_refused(fields, message):
     with pytest.raises(ValueError, match=message):
         CameraConfig(**fields)
+
+
+def test_the_evaluation_runs_the_expert_beside_a_camera_policy_on_the_same_episodes():
+    from agents.evaluate import evaluate
+
+    pixels = {"obs_mode": "rgbd", "cameras": [{"name": "scene", "width": 16, "height": 16}],
+              "camera_renderer": "tiny", "start_layers": 17}
+    on_pixels = evaluate(["scripted", "random"], pixels, episodes=2, seed=7, progress=False)
+    on_state = evaluate(["scripted"], {"start_layers": 17}, episodes=2, seed=7, progress=False)
+    assert [r.success for r in on_pixels["scripted"]] == [r.success for r in on_state["scripted"]] == [True, True]
+    assert [r.steps for r in on_pixels["scripted"]] == [r.steps for r in on_state["scripted"]]
+    assert len(on_pixels["random"]) == 2
