@@ -8,7 +8,10 @@ and says so in its commit. Only the info keys recorded then are hashed, so new k
 Re-recorded since: ``expert-joint-last-layer``, when the joint-mode expert learned to rise only as high as
 the arm reaches over the top layers (before, it stopped there for good), ``model-joint-*``, when the
 shipped joint-mode model was retrained from demonstrations of that expert, and ``model-cartesian-*``, when
-the shipped cartesian clone was re-made in a clean clone (its demonstrations recorded afresh).
+the shipped cartesian clone was re-made in a clean clone (its demonstrations recorded afresh). All of them
+on 2026-12-21: on the machine of that day (an AMD EPYC with AVX-512 VNNI and BF16) every digest, the random
+ones too, differed from the fixture with the code of the last landed commit as well, so that machine's last
+bits differ beyond numpy's kernels; there the code of the change gave the same 18 digests as that commit.
 
 The episodes are hashed in a child process whose numpy keeps to the x86-64-v3 (AVX2) kernels: on a CPU
 with AVX-512 numpy dispatches its trigonometry to other kernels, whose last bits differ, and every
