@@ -26,6 +26,7 @@ import numpy as np
 
 from agents.inference import lean
 from agents.io import atomic_write
+from jenga_gym.envs.observation import obs_field
 from jenga_gym.validation import is_finite_number
 
 __all__ = ["GATES", "ResidualEnv", "ResidualPolicy", "combine", "residual_base", "save_residual",
@@ -38,8 +39,9 @@ def _check_scale(scale: float) -> float:
     return float(scale)
 
 
-GATES = ("none", "speed", "transit")
+GATES = ("none", "speed", "transit", "speed_off_tower")
 TRANSIT = 0.95  # the "transit" gate opens while the base drives a motion axis at this much of its limit, or more
+OVER_TOWER = 0.09  # m: an empty cup this close (x-y) to the slot is leaving the tower (the expert's tower_radius)
 
 
 def _check_gate(gate: str) -> str:
@@ -48,7 +50,16 @@ def _check_gate(gate: str) -> str:
     return gate
 
 
-def combine(base_action: np.ndarray, residual: np.ndarray, scale: float, gate: str = "none") -> np.ndarray:
+def _leaving_the_tower(observation) -> bool:
+    """Whether the cup is empty and over the tower: just after a release, on the way off the top layer."""
+    o = np.asarray(observation["observation"] if isinstance(observation, dict) else observation)
+    held = obs_field(o, "suction_on_held")[1] > 0.5
+    off = obs_field(o, "tool_position")[:2] - obs_field(o, "slot_position")[:2]
+    return not held and float(np.hypot(*off)) < OVER_TOWER
+
+
+def combine(base_action: np.ndarray, residual: np.ndarray, scale: float, gate: str = "none",
+            observation=None) -> np.ndarray:
     """The executed action: the base's motion plus ``scale`` times the residual, clipped to [-1, 1];
     the base's suction command (the last entry) unchanged.
 
@@ -56,10 +67,17 @@ def combine(base_action: np.ndarray, residual: np.ndarray, scale: float, gate: s
     the base's own speed (its largest motion entry), so where the base moves slowly (the last centimetres
     to a block or a slot) the residual can change little; ``"transit"``: only while the base drives some
     motion axis at its limit (``TRANSIT``), i.e. on the way between the feeder and the tower, and never in
-    the fine work at either end."""
+    the fine work at either end; ``"speed_off_tower"``: as ``"speed"``, and closed while the cup is empty
+    over the tower (``OVER_TOWER``), the states after a release that a policy trained on single blocks never
+    meets; it reads ``observation`` (one observation of the env's, a dict or its vector)."""
     action = np.array(base_action, dtype=np.float32, copy=True)
     speed = float(np.max(np.abs(action[:-1])))
-    if gate == "speed":
+    if gate == "speed_off_tower":
+        if observation is None:
+            raise ValueError("the 'speed_off_tower' gate reads the observation: pass observation=")
+        if _leaving_the_tower(observation):
+            return action
+    if gate in ("speed", "speed_off_tower"):
         scale = scale * speed
     elif gate == "transit" and speed < TRANSIT:
         return action
@@ -105,7 +123,7 @@ class ResidualEnv(gym.Wrapper):
             raise ValueError(f"the residual must be {self.action_space.shape[0]} finite numbers in [-1, 1], "
                              f"got {residual!r}")
         base_action, _ = self.base.predict(self._obs, deterministic=True)
-        action = combine(base_action, np.clip(residual, -1.0, 1.0), self.scale, self.gate)
+        action = combine(base_action, np.clip(residual, -1.0, 1.0), self.scale, self.gate, self._obs)
         self._obs, reward, terminated, truncated, info = self.env.step(action)
         info = {**info, "base_action": base_action, "action": action}
         if self.cost:
@@ -129,7 +147,7 @@ class ResidualPolicy:
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
         base_action, _ = self.base.predict(observation, deterministic=True)
         correction, _ = self.residual.predict(observation, deterministic=deterministic)
-        return combine(base_action, correction, self.scale, self.gate), state
+        return combine(base_action, correction, self.scale, self.gate, observation), state
 
 
 def zero_residual_actor(model, log_std: float = -1.0) -> None:

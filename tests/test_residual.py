@@ -27,8 +27,29 @@ def test_the_gates_open_where_they_say():
     np.testing.assert_array_equal(combine(fine, residual, 1.0, "transit"), fine)  # closed: the base alone
     np.testing.assert_allclose(combine(fine, residual, 1.0, "speed"), [0.2, 0.1, 0.0, 0.0, 1.0], atol=1e-7)
     np.testing.assert_allclose(combine(fine, residual, 1.0, "none"), [0.2, 0.5, 0.4, 0.0, 1.0], atol=1e-7)
-    with pytest.raises(ValueError, match=r"gate must be one of \['none', 'speed', 'transit'\], got 'fast'"):
+    with pytest.raises(ValueError, match=r"gate must be one of \['none', 'speed', 'transit', 'speed_off_tower'\], "
+                                         r"got 'fast'"):
         ResidualEnv(gym.make("JengaTower-v0"), _Still(), gate="fast")
+
+
+def test_the_off_tower_gate_closes_only_for_an_empty_cup_over_the_tower():
+    obs, _ = gym.make("JengaTower-v0", blocks_per_episode=1, start_layers=4).reset(seed=3)
+    o = obs["observation"].copy()
+    slot, tool, held = (slice(*_field(n)) for n in ("slot_position", "tool_position", "suction_on_held"))
+    base = np.array([1.0, 0.0, 0.2, 0.0, -1.0], dtype=np.float32)
+    residual = np.array([0.0, 0.5, 0.0, 0.0])
+    o[tool] = o[slot] + np.array([0.05, 0.0, 0.06])  # just after a release: empty cup, over the slot
+    o[held] = [0.0, 0.0]
+    np.testing.assert_array_equal(combine(base, residual, 1.0, "speed_off_tower", o), base)
+    np.testing.assert_array_equal(combine(base, residual, 1.0, "speed_off_tower", {"observation": o}), base)
+    o[held] = [1.0, 1.0]  # the same place holding a block (carrying it in): the speed gate's bound
+    np.testing.assert_allclose(combine(base, residual, 1.0, "speed_off_tower", o), [1.0, 0.5, 0.2, 0.0, -1.0])
+    o[held] = [0.0, 0.0]
+    o[tool] = o[slot] + np.array([0.10, 0.0, 0.06])  # an empty cup beyond the tower's radius: open
+    np.testing.assert_allclose(combine(base, residual, 1.0, "speed_off_tower", o),
+                               combine(base, residual, 1.0, "speed"))
+    with pytest.raises(ValueError, match="reads the observation"):
+        combine(base, residual, 1.0, "speed_off_tower")
 
 
 @pytest.mark.parametrize("mode", ["cartesian", "joint"])

@@ -1,4 +1,4 @@
-"""Residual SAC on the frozen cartesian clone (README.md here): does online RL learn a faster build?
+"""Residual SAC (or PPO) on the frozen cartesian clone (README.md here): does online RL learn a faster build?
 
 Writes ``log.jsonl`` (training returns every 10 episodes, and the periodic evaluations) and a checkpoint of
 the residual at each evaluation into ``--out``. Run from the checkout:
@@ -15,7 +15,7 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 import torch
-from stable_baselines3 import SAC
+from stable_baselines3 import PPO, SAC
 from stable_baselines3.common.callbacks import BaseCallback
 
 import jenga_gym  # noqa: F401  (registers the environment)
@@ -27,6 +27,47 @@ from agents.rollout import run_episode
 from agents.shaping import PaceShaping
 
 EVAL_SEED = 50_000  # the evaluation episodes' seeds: no training episode uses them
+
+
+class FailurePenalty(gym.Wrapper):
+    """Takes ``penalty`` off the last reward of an episode that ends without success (a collapse, a
+    disturbed tower, or the time limit), so that no failure is ever quicker than a placement."""
+
+    def __init__(self, env: gym.Env, penalty: float):
+        super().__init__(env)
+        self.penalty = float(penalty)
+
+    def step(self, action):
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        if (terminated or truncated) and not info["is_success"]:
+            reward = float(reward) - self.penalty
+        return obs, reward, terminated, truncated, info
+
+
+class HoldActor(BaseCallback):
+    """PPO's warm-up: the actor's own weights (and its log-std) get no gradient for the first ``steps``,
+    so the value function learns the base's time-to-go before the policy's advantages are trusted."""
+
+    def __init__(self, steps: int):
+        super().__init__()
+        self.steps, self.held = int(steps), None
+
+    def _actor_parameters(self):
+        policy = self.model.policy
+        return [policy.log_std, *policy.action_net.parameters(), *policy.mlp_extractor.policy_net.parameters()]
+
+    def _set(self, trainable: bool) -> None:
+        for parameter in self._actor_parameters():
+            parameter.requires_grad_(trainable)
+        self.held = not trainable
+
+    def _on_training_start(self) -> None:
+        self._set(self.steps <= 0)
+
+    def _on_step(self) -> bool:
+        if self.held and self.num_timesteps >= self.steps:
+            self._set(True)
+        return True
 
 
 def main() -> None:
@@ -44,6 +85,12 @@ def main() -> None:
     parser.add_argument("--log-std", type=float, default=-1.0, help="the actor's initial log-std")
     parser.add_argument("--hold", type=int, default=5_000, help="steps the actor is held at zero")
     parser.add_argument("--blocks", type=int, default=3, help="blocks per training episode")
+    parser.add_argument("--algo", choices=("sac", "ppo"), default="sac",
+                        help="ppo: on-policy, its advantages from a learned time-to-go (a state value)")
+    parser.add_argument("--fail-penalty", type=float, default=0.0, help="reward lost by an episode ending unplaced")
+    parser.add_argument("--n-steps", type=int, default=2048, help="ppo: env steps per update")
+    parser.add_argument("--resume", type=Path, help="ppo: a checkpoint of this run to go on from (to --steps in all)")
+    parser.add_argument("--eval-blocks", type=int, default=3, help="blocks per evaluation episode")
     parser.add_argument("--eval-every", type=int, default=5_000)
     parser.add_argument("--eval-episodes", type=int, default=10)
     args = parser.parse_args()
@@ -62,12 +109,27 @@ def main() -> None:
     env = gym.make("JengaTower-v0", **env_kwargs)
     if args.shaping:
         env = PaceShaping(env, args.gamma)
+    if args.fail_penalty:
+        env = FailurePenalty(env, args.fail_penalty)
     env = ResidualEnv(env, base, args.scale, args.gate, args.cost)
-    model = SAC("MultiInputPolicy", env, gamma=args.gamma, learning_rate=args.lr, buffer_size=300_000,
-                batch_size=256, learning_starts=0, seed=args.seed, device="cpu",
-                policy_kwargs=dict(net_arch=[256, 256], features_extractor_class=JengaFeatures))
-    zero_residual_actor(model, args.log_std)
-    eval_env = gym.make("JengaTower-v0", **env_kwargs)
+    if args.algo == "sac":
+        model = SAC("MultiInputPolicy", env, gamma=args.gamma, learning_rate=args.lr, buffer_size=300_000,
+                    batch_size=256, learning_starts=0, seed=args.seed, device="cpu",
+                    policy_kwargs=dict(net_arch=[256, 256], features_extractor_class=JengaFeatures))
+        zero_residual_actor(model, args.log_std)
+        hold = DemoAnchor(None, hold_steps=args.hold, bc_steps=0)
+    else:
+        model = PPO("MultiInputPolicy", env, gamma=args.gamma, learning_rate=args.lr, n_steps=args.n_steps,
+                    batch_size=256, n_epochs=10, clip_range=0.1, target_kl=0.02, ent_coef=0.0, seed=args.seed,
+                    device="cpu", policy_kwargs=dict(net_arch=[256, 256], features_extractor_class=JengaFeatures,
+                                                     log_std_init=args.log_std))
+        with torch.no_grad():  # the residual starts at zero: the first actions are the clone's, plus noise
+            model.policy.action_net.weight.zero_()
+            model.policy.action_net.bias.zero_()
+        if args.resume:  # its weights and optimizer state; the rollout buffer starts empty
+            model = PPO.load(args.resume, env=env, device="cpu")
+        hold = HoldActor(args.hold)
+    eval_env = gym.make("JengaTower-v0", **{**env_kwargs, "blocks_per_episode": args.eval_blocks})
 
     def evaluate(step: int) -> None:
         policy = ResidualPolicy(base, model, args.scale, args.gate)
@@ -95,7 +157,8 @@ def main() -> None:
                 if len(self.returns) % 10 == 0:
                     write({"train_step": self.num_timesteps, "mean_return_10": float(np.mean(self.returns[-10:])),
                            "mean_steps_10": float(np.mean(self.steps[-10:])),
-                           "ent_coef": float(torch.exp(self.model.log_ent_coef.detach())),
+                           "ent_coef": float(torch.exp(self.model.log_ent_coef.detach()))
+                           if hasattr(self.model, "log_ent_coef") else None,
                            "sps": round(self.num_timesteps / (time.perf_counter() - self.start), 1)})
             if self.num_timesteps % args.eval_every == 0:
                 evaluate(self.num_timesteps)
@@ -105,8 +168,9 @@ def main() -> None:
     def save(name: str) -> None:
         save_residual(model, args.out / name, args.base, args.scale, args.gate)
 
-    evaluate(0)
-    model.learn(args.steps, callback=[DemoAnchor(None, hold_steps=args.hold, bc_steps=0), Progress()])
+    if not args.resume:
+        evaluate(0)
+    model.learn(args.steps - model.num_timesteps, callback=[hold, Progress()], reset_num_timesteps=not args.resume)
     save("residual_final")
 
 
