@@ -94,6 +94,8 @@ def main() -> None:
     parser.add_argument("--eval-every", type=int, default=5_000)
     parser.add_argument("--eval-episodes", type=int, default=10)
     args = parser.parse_args()
+    if args.resume and args.algo != "ppo":
+        parser.error(f"--resume goes on from a PPO checkpoint; --algo is {args.algo!r}")
     torch.set_num_threads(1)
     args.out.mkdir(parents=True, exist_ok=True)
     log = (args.out / "log.jsonl").open("a")
