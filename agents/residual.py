@@ -26,6 +26,7 @@ import numpy as np
 
 from agents.inference import lean
 from agents.io import atomic_write
+from agents.scripted import ExpertSettings
 from jenga_gym.envs.observation import obs_field
 from jenga_gym.validation import is_finite_number
 
@@ -41,7 +42,7 @@ def _check_scale(scale: float) -> float:
 
 GATES = ("none", "speed", "transit", "speed_off_tower")
 TRANSIT = 0.95  # the "transit" gate opens while the base drives a motion axis at this much of its limit, or more
-OVER_TOWER = 0.09  # m: an empty cup this close (x-y) to the slot is leaving the tower (the expert's tower_radius)
+OVER_TOWER = ExpertSettings.tower_radius  # m: an empty cup this close (x-y) to the slot is leaving the tower
 
 
 def _check_gate(gate: str) -> str:

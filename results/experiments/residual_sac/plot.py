@@ -18,7 +18,13 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from agents.io import atomic_write  # noqa: E402
 
-EXPERT_STEPS_PER_BLOCK = 111.2  # the scripted expert over 20 whole towers, seeds 0..19 (results/whole_tower_20)
+EXPERT_RESULTS = Path("results/whole_tower_20/results.json")  # the expert's 20 whole towers, seeds 0..19
+
+
+def expert_steps_per_block(results: Path = EXPERT_RESULTS) -> float:
+    """The scripted expert's mean steps per block over its complete whole builds."""
+    complete = [e for e in json.loads(results.read_text())["episodes"]["scripted"] if e["success"]]
+    return sum(e["steps"] / e["blocks_to_place"] for e in complete) / len(complete)
 
 
 def evaluations(run: Path) -> list[dict]:
@@ -41,7 +47,7 @@ def main(argv: list[str]) -> int:
         bottom.plot(steps, [r["steps_per_block_success"] for r in rows], marker="o", label=label)
     top.set_ylabel("complete 3-block episodes (%)")
     top.set_ylim(-5, 105)
-    bottom.axhline(0.75 * EXPERT_STEPS_PER_BLOCK, color="k", linestyle="--", linewidth=1,
+    bottom.axhline(0.75 * expert_steps_per_block(), color="k", linestyle="--", linewidth=1,
                    label="aim: 25% fewer steps than the expert")
     bottom.set_ylabel("steps per block (complete episodes)")
     bottom.set_xlabel("online env steps (thousands)")

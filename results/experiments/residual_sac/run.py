@@ -120,6 +120,9 @@ def main() -> None:
                     policy_kwargs=dict(net_arch=[256, 256], features_extractor_class=JengaFeatures))
         zero_residual_actor(model, args.log_std)
         hold = DemoAnchor(None, hold_steps=args.hold, bc_steps=0)
+    elif args.resume:  # its weights and optimizer state; the rollout buffer starts empty
+        model = PPO.load(args.resume, env=env, device="cpu")
+        hold = HoldActor(args.hold)
     else:
         model = PPO("MultiInputPolicy", env, gamma=args.gamma, learning_rate=args.lr, n_steps=args.n_steps,
                     batch_size=256, n_epochs=10, clip_range=0.1, target_kl=0.02, ent_coef=0.0, seed=args.seed,
@@ -128,8 +131,6 @@ def main() -> None:
         with torch.no_grad():  # the residual starts at zero: the first actions are the clone's, plus noise
             model.policy.action_net.weight.zero_()
             model.policy.action_net.bias.zero_()
-        if args.resume:  # its weights and optimizer state; the rollout buffer starts empty
-            model = PPO.load(args.resume, env=env, device="cpu")
         hold = HoldActor(args.hold)
     eval_env = gym.make("JengaTower-v0", **{**env_kwargs, "blocks_per_episode": args.eval_blocks})
 
