@@ -4,6 +4,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -85,11 +86,14 @@ class SuccessEval(BaseCallback):
     :param eval_episodes: single-block episodes per evaluation
     :param seed: the training seed
     :param chain: the chained episodes and whole builds to add (default none)
+    :param acting: the policy that acts for the model in the episodes (default the model itself; a residual's
+        is the residual on its base, :class:`agents.residual.ResidualPolicy`)
     """
 
     def __init__(self, run: Path, env_id: str, env_kwargs: dict, eval_freq: int, eval_episodes: int, seed: int,
-                 chain: ChainEval | None = None):
+                 chain: ChainEval | None = None, acting: Callable | None = None):
         super().__init__()
+        self.acting = acting or (lambda model: model)
         self.run, self.env_kwargs, self.chain = run, env_kwargs, chain or ChainEval()
         self.eval_freq, self.eval_episodes, self.first_seed = eval_freq, eval_episodes, EVAL_SEED_OFFSET + seed
         self.env = gym.make(env_id, **env_kwargs)
@@ -122,7 +126,8 @@ class SuccessEval(BaseCallback):
         return True
 
     def _episodes(self, env: gym.Env, env_kwargs: dict, first_seed: int, n: int) -> list:
-        return [run_episode(self.model, env, first_seed + i, episode_options(env, env_kwargs, i)) for i in range(n)]
+        policy = self.acting(self.model)
+        return [run_episode(policy, env, first_seed + i, episode_options(env, env_kwargs, i)) for i in range(n)]
 
     def _record(self, track: str, results: list) -> float:
         """Append a chained track's results; :return: its share of blocks placed"""

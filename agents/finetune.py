@@ -23,7 +23,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 from agents.cloning import BehaviourCloning
 from jenga_gym.validation import is_int_in
 
-__all__ = ["DemoAnchor"]
+__all__ = ["DemoAnchor", "HoldPolicy"]
 
 
 class DemoAnchor(BaseCallback):
@@ -85,4 +85,36 @@ class DemoAnchor(BaseCallback):
         self.logger.record("train/bc_loss", self.last_bc_loss)
 
     def _on_step(self) -> bool:
+        return True
+
+
+class HoldPolicy(BaseCallback):
+    """An on-policy (PPO) warm-up: the policy's own weights, and its log-std, get no gradient for the first
+    ``steps`` env steps, so the value function learns the starting policy's returns before its advantages
+    move the policy. The shared features, if any, still learn with the value function.
+
+    :param steps: env steps (counted from 0, a resumed run included) the policy is held
+    """
+
+    def __init__(self, steps: int):
+        super().__init__()
+        if not is_int_in(steps, 0):
+            raise ValueError(f"hold steps must be an int >= 0, got {steps!r}")
+        self.steps, self.held = int(steps), False
+
+    def _policy_parameters(self) -> list:
+        policy = self.model.policy
+        return [policy.log_std, *policy.action_net.parameters(), *policy.mlp_extractor.policy_net.parameters()]
+
+    def _set(self, trainable: bool) -> None:
+        for parameter in self._policy_parameters():
+            parameter.requires_grad_(trainable)
+        self.held = not trainable
+
+    def _on_training_start(self) -> None:
+        self._set(self.num_timesteps >= self.steps)
+
+    def _on_step(self) -> bool:
+        if self.held and self.num_timesteps >= self.steps:
+            self._set(True)
         return True

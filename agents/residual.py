@@ -19,19 +19,23 @@ space is the residual's); :class:`ResidualPolicy` is the combined policy, for ev
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
 
+from agents.block_episodes import BlockEpisodes
+from agents.cli import check_int_setting, settings_from_yaml
 from agents.inference import lean
 from agents.io import atomic_write
 from agents.scripted import ExpertSettings
+from agents.shaping import FailurePenalty
 from jenga_gym.envs.observation import obs_field
 from jenga_gym.validation import is_finite_number
 
-__all__ = ["GATES", "ResidualEnv", "ResidualPolicy", "combine", "residual_base", "save_residual",
-           "zero_residual_actor"]
+__all__ = ["GATES", "ResidualEnv", "ResidualPolicy", "ResidualSettings", "combine", "residual_base",
+           "residual_env", "save_residual", "zero_residual_actor"]
 
 
 def _check_scale(scale: float) -> float:
@@ -152,17 +156,84 @@ class ResidualPolicy:
 
 
 def zero_residual_actor(model, log_std: float = -1.0) -> None:
-    """Start a SAC (or TQC) actor at residual zero: its mean layer's weights and bias zeroed, its
-    log-std layer's weights zeroed and its bias ``log_std``, so every first action is the base's plus
-    Gaussian noise of ``exp(log_std)`` (before the tanh) on each residual axis."""
+    """Start an actor at residual zero, so every first action is the base's plus Gaussian noise of
+    ``exp(log_std)`` on each residual axis: a SAC (or TQC) actor's mean layer zeroed and its log-std layer's
+    weights zeroed and bias ``log_std`` (the noise before the tanh); a PPO policy's action layer zeroed and its
+    state-independent log-std ``log_std``."""
     import torch
 
-    actor = model.actor
     with torch.no_grad():
-        actor.mu.weight.zero_()
-        actor.mu.bias.zero_()
-        actor.log_std.weight.zero_()
-        actor.log_std.bias.fill_(float(log_std))
+        if hasattr(model, "actor"):
+            actor = model.actor
+            actor.mu.weight.zero_()
+            actor.mu.bias.zero_()
+            actor.log_std.weight.zero_()
+            actor.log_std.bias.fill_(float(log_std))
+        else:
+            model.policy.action_net.weight.zero_()
+            model.policy.action_net.bias.zero_()
+            model.policy.log_std.fill_(float(log_std))
+
+
+@dataclass(frozen=True)
+class ResidualSettings:
+    """The YAML's ``residual: {base, scale, gate, cost, fail_penalty, block_episodes, hold_steps, log_std}``:
+    train a residual on a frozen base instead of a policy of its own (``train.py``).
+
+    :param base: the frozen base model's path (a relative one from the working directory, else from the
+        checkout); the run keeps a copy, ``residual_base.zip``, which its saved models name
+    :param scale: the residual's bound, a fraction of the action range, in (0, 2]
+    :param gate: where it acts, one of :data:`GATES`
+    :param cost: reward lost per squared change to the base's motion (:class:`ResidualEnv`), >= 0
+    :param fail_penalty: reward lost by an episode that ends unplaced (:class:`agents.shaping.FailurePenalty`)
+    :param block_episodes: each placed block ends the learner's episode (:class:`agents.block_episodes.BlockEpisodes`)
+    :param hold_steps: env steps the policy is held at residual zero while the value function learns
+        (:class:`agents.finetune.HoldPolicy`)
+    :param log_std: the policy's log-std at the start (:func:`zero_residual_actor`)
+    """
+
+    base: str
+    scale: float = 1.0
+    gate: str = "speed_off_tower"
+    cost: float = 0.0
+    fail_penalty: float = 0.0
+    block_episodes: bool = False
+    hold_steps: int = 0
+    log_std: float = -1.0
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.base, str) or not self.base:
+            raise ValueError(f"residual.base must be the path of the base model, got {self.base!r}")
+        _check_scale(self.scale)
+        _check_gate(self.gate)
+        for name, high in (("cost", 1e6), ("fail_penalty", 1e6)):
+            value = getattr(self, name)
+            if not (is_finite_number(value) and 0.0 <= value <= high):
+                raise ValueError(f"residual.{name} must be a number in [0, {high:g}], got {value!r}")
+        if not isinstance(self.block_episodes, bool):
+            raise ValueError(f"residual.block_episodes must be true or false, got {self.block_episodes!r}")
+        check_int_setting("residual", "hold_steps", self.hold_steps, 0, 10**9)
+        if not (is_finite_number(self.log_std) and -10.0 <= self.log_std <= 2.0):
+            raise ValueError(f"residual.log_std must be a number in [-10, 2], got {self.log_std!r}")
+
+    @classmethod
+    def from_yaml(cls, entry: dict | None) -> ResidualSettings | None:
+        """From the YAML's ``residual`` entry (absent: None, no residual)."""
+        return None if entry is None else settings_from_yaml(cls, entry, "residual")
+
+
+def residual_env(env: gym.Env, base, settings: ResidualSettings) -> ResidualEnv:
+    """``env`` as the residual trains in it: the failure penalty and the per-block episodes that
+    ``settings`` asks for, inside :class:`ResidualEnv` on ``base`` (a model, or a model's path)."""
+    if isinstance(base, str | Path):
+        from agents.policies import load_model  # SB3: only when a base is loaded here
+
+        base = load_model(base)
+    if settings.fail_penalty:
+        env = FailurePenalty(env, settings.fail_penalty)
+    if settings.block_episodes:
+        env = BlockEpisodes(env)
+    return ResidualEnv(env, base, settings.scale, settings.gate, settings.cost)
 
 
 def save_residual(model, path: str | Path, base: str | Path, scale: float, gate: str = "none") -> Path:

@@ -31,7 +31,7 @@ from jenga_gym.envs.observation import obs_field
 from jenga_gym.tower import BlockSpec
 from jenga_gym.validation import is_finite_number
 
-__all__ = ["PaceShaping", "steps_to_go"]
+__all__ = ["FailurePenalty", "PaceShaping", "steps_to_go"]
 
 STEP = float(ACTION_SCALES["cartesian"][0])  # m: the largest tool motion per axis in one control step
 TURN = float(ACTION_SCALES["cartesian"][3])  # rad: the largest turn in one control step
@@ -131,3 +131,24 @@ class PaceShaping(gym.Wrapper):
         self._placed = int(info["blocks_placed"])
         self._potential = self.potential(obs["observation"], info, block_done)
         return obs, float(reward + self.gamma * self._potential - before), terminated, truncated, info
+
+
+class FailurePenalty(gym.Wrapper):
+    """Takes ``penalty`` off the last reward of an episode that ends without success (a collapse, a disturbed
+    tower, or the time limit), so that with the sparse reward no failure is ever quicker than a placement.
+
+    :param env: a ``JengaTower-v0`` environment
+    :param penalty: the reward lost, >= 0
+    """
+
+    def __init__(self, env: gym.Env, penalty: float):
+        super().__init__(env)
+        if not (is_finite_number(penalty) and penalty >= 0.0):
+            raise ValueError(f"the failure penalty must be a number >= 0, got {penalty!r}")
+        self.penalty = float(penalty)
+
+    def step(self, action):
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        if (terminated or truncated) and not info["is_success"]:
+            reward = float(reward) - self.penalty
+        return obs, reward, terminated, truncated, info

@@ -73,7 +73,8 @@ CHECKOUT_HYPERPARAMS = Path(__file__).resolve().parent.parent / "hyperparams"
 DEFAULTS: dict[str, int] = {"n_timesteps": 100_000, "n_envs": 1, "pretrain_epochs": 0, "eval_episodes": 20}
 # Keys of a hyperparameter entry that are not arguments of the algorithm.
 _OWN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "demos", "pretrain_epochs", "torch_threads", "eval_episodes",
-             "hold_actor_steps", "bc_steps", "chain_eval", "dagger", "expert")
+             "hold_actor_steps", "bc_steps", "chain_eval", "dagger", "expert", "residual")
+RESIDUAL_BASE = "residual_base.zip"  # a residual run's copy of its frozen base, beside the run's models
 
 
 # -- hyperparameters -----------------------------------------------------------------------------
@@ -188,6 +189,9 @@ class TrainConfig:
                              f"off-policy algorithm {OFF_POLICY} (got demos {self.demos!r}, pretrain_epochs "
                              f"{self.pretrain_epochs}, algo {self.algo!r})")
         demo_entries(self.demos)  # so is a bad demos entry
+        if self.residual is not None and (self.algo != "ppo" or self.demos or self.pretrain_epochs):
+            raise ValueError(f"a residual entry trains PPO on a frozen base, with no demonstrations of its own (got "
+                             f"algo {self.algo!r}, demos {self.demos!r}, pretrain_epochs {self.pretrain_epochs})")
         if self.anchored and not self.demos:
             raise ValueError("hold_actor_steps and bc_steps need demonstrations: give --demos or a demos entry in "
                              "the YAML")
@@ -286,6 +290,14 @@ class TrainConfig:
         return ExpertSettings.from_yaml(self.hyperparams.get("expert"))
 
     @property
+    def residual(self):
+        """The residual on a frozen base that the run trains (:class:`agents.residual.ResidualSettings`), from the
+        YAML's ``residual`` entry (absent: None, a policy of its own)."""
+        from agents.residual import ResidualSettings
+
+        return ResidualSettings.from_yaml(self.hyperparams.get("residual"))
+
+    @property
     def anchored(self) -> bool:
         """Whether online training is anchored to the demonstrations."""
         return bool(self.hold_actor_steps or self.bc_steps)
@@ -332,13 +344,25 @@ def _make_in_subprocess(env_id: str, **env_kwargs):
     return gym.make(env_id, **env_kwargs)
 
 
-def make_env(env_id: str, env_kwargs: dict, n_envs: int, seed: int):
-    """A vector environment of ``n_envs`` monitored copies (subprocesses when > 1)."""
+def make_env(env_id: str, env_kwargs: dict, n_envs: int, seed: int, wrapper=None):
+    """A vector environment of ``n_envs`` monitored copies (subprocesses when > 1), each wrapped by
+    ``wrapper`` (a picklable callable of the env) when given."""
     from stable_baselines3.common.env_util import make_vec_env  # SB3: only when a run starts
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
     return make_vec_env(partial(_make_in_subprocess, env_id), n_envs=n_envs, seed=seed, env_kwargs=env_kwargs,
-                        vec_env_cls=SubprocVecEnv if n_envs > 1 else DummyVecEnv)
+                        vec_env_cls=SubprocVecEnv if n_envs > 1 else DummyVecEnv, wrapper_class=wrapper)
+
+
+def find_base(path: str) -> Path:
+    """A residual's base model: ``path`` as given (from the working directory), else from the checkout.
+
+    :raises FileNotFoundError: naming both places
+    """
+    for candidate in (Path(path), CHECKOUT_HYPERPARAMS.parent / path):
+        if candidate.exists():
+            return candidate
+    raise FileNotFoundError(f"residual.base {path!r}: no such model here or in {str(CHECKOUT_HYPERPARAMS.parent)!r}")
 
 
 def demo_entries(demos: str | dict | list | None) -> list[str | dict]:
@@ -428,20 +452,52 @@ class Experiment:
         config = self.config
         torch.set_num_threads(config.torch_threads)
         set_random_seed(config.seed)
-        self.env = make_env(config.env_id, config.env_kwargs, config.n_envs, config.seed)
+        residual = config.residual
+        wrapper, acting = self._residual_parts(residual) if residual is not None else (None, None)
+        self.env = make_env(config.env_id, config.env_kwargs, config.n_envs, config.seed, wrapper)
         self.model = self._resumed_model() if config.resume else self._new_model()
         self.callbacks = self._demo_callbacks()
+        if residual is not None:
+            from agents.finetune import HoldPolicy
+
+            self.callbacks.append(HoldPolicy(residual.hold_steps))
         self.evaluator = SuccessEval(self.run_folder, config.env_id, config.env_kwargs, config.eval_freq,
-                                     config.eval_episodes, config.seed, config.chain_eval)
+                                     config.eval_episodes, config.seed, config.chain_eval, acting)
         self.callbacks += [self.evaluator, Checkpoint(self.run_folder, config.env_id, config.save_freq)]
+
+    def _residual_parts(self, residual):
+        """A residual run's copy of its base (made at the first session), the training env's wrapper and
+        the evaluation's combined policy. :return: ``(wrapper, acting)``"""
+        import shutil
+
+        from agents.policies import load_model
+        from agents.residual import ResidualPolicy, residual_env
+
+        copy = self.run_folder / RESIDUAL_BASE
+        if not copy.exists():
+            atomic_write(copy, lambda tmp: shutil.copyfile(find_base(residual.base), tmp))
+        base = load_model(copy)
+        wrapper = partial(residual_env, base=str(copy), settings=residual)
+
+        def acting(model):
+            return ResidualPolicy(base, model, residual.scale, residual.gate)
+
+        return wrapper, acting
 
     def _new_model(self):
         hp = algo_kwargs(self.config.hyperparams, self.env.action_space.shape[0])
         policy = hp.pop("policy", "MultiInputPolicy")
         if "." in policy:  # a policy class of its own, e.g. agents.ensemble.EnsembleSACPolicy
             policy = _import_object(policy)
-        return algo_class(self.config.algo)(policy, self.env, seed=self.config.seed, device="cpu", verbose=0,
-                                            tensorboard_log=str(self.run_folder / TENSORBOARD), **hp)
+        model = algo_class(self.config.algo)(policy, self.env, seed=self.config.seed, device="cpu", verbose=0,
+                                             tensorboard_log=str(self.run_folder / TENSORBOARD), **hp)
+        residual = self.config.residual
+        if residual is not None:  # starts as its base; every saved model loads with it (agents.policies)
+            from agents.residual import zero_residual_actor
+
+            zero_residual_actor(model, residual.log_std)
+            model.residual_settings = {"base": RESIDUAL_BASE, "scale": residual.scale, "gate": residual.gate}
+        return model
 
     def _resumed_model(self):
         if not self.model_path.exists():

@@ -7,7 +7,7 @@ import pytest
 
 import jenga_gym  # noqa: F401
 from agents.scripted import ScriptedExpert
-from agents.shaping import PaceShaping, steps_to_go
+from agents.shaping import FailurePenalty, PaceShaping, steps_to_go
 
 
 def _expert_episode(gamma: float, blocks: int, layer: int, seed: int):
@@ -79,3 +79,20 @@ def test_a_failed_ending_costs_what_never_finishing_does():
 def test_bad_settings_are_refused(kw):
     with pytest.raises(ValueError, match="gamma|cycle_steps"):
         PaceShaping(gym.make("JengaTower-v0"), **kw)
+
+
+def test_the_failure_penalty_charges_only_an_episode_that_ends_unplaced():
+    short = FailurePenalty(gym.make("JengaTower-v0", steps_per_block=5, reward_type="sparse"), 200.0)
+    short.reset(seed=0)
+    rewards = [short.step(np.zeros(5, dtype=np.float32))[1] for _ in range(5)]  # standing still: the time limit
+    assert rewards == [-1.0] * 4 + [-201.0]
+    placing = FailurePenalty(gym.make("JengaTower-v0", reward_type="sparse", start_layers=2), 200.0)
+    expert = ScriptedExpert.for_env(placing.unwrapped)
+    obs, _ = placing.reset(seed=1)
+    while True:
+        obs, reward, terminated, truncated, info = placing.step(expert.predict(obs)[0])
+        if terminated or truncated:
+            break
+    assert info["is_success"] and reward > -2.0  # a placement is not charged
+    with pytest.raises(ValueError, match="failure penalty must be a number >= 0, got -1"):
+        FailurePenalty(placing, -1)

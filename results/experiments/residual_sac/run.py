@@ -19,55 +19,15 @@ from stable_baselines3 import PPO, SAC
 from stable_baselines3.common.callbacks import BaseCallback
 
 import jenga_gym  # noqa: F401  (registers the environment)
+from agents.block_episodes import BlockEpisodes
 from agents.features import JengaFeatures
-from agents.finetune import DemoAnchor
+from agents.finetune import DemoAnchor, HoldPolicy
 from agents.policies import load_model
 from agents.residual import GATES, ResidualEnv, ResidualPolicy, save_residual, zero_residual_actor
 from agents.rollout import run_episode
-from agents.shaping import PaceShaping
+from agents.shaping import FailurePenalty, PaceShaping
 
 EVAL_SEED = 50_000  # the evaluation episodes' seeds: no training episode uses them
-
-
-class FailurePenalty(gym.Wrapper):
-    """Takes ``penalty`` off the last reward of an episode that ends without success (a collapse, a
-    disturbed tower, or the time limit), so that no failure is ever quicker than a placement."""
-
-    def __init__(self, env: gym.Env, penalty: float):
-        super().__init__(env)
-        self.penalty = float(penalty)
-
-    def step(self, action):
-        obs, reward, terminated, truncated, info = self.env.step(action)
-        if (terminated or truncated) and not info["is_success"]:
-            reward = float(reward) - self.penalty
-        return obs, reward, terminated, truncated, info
-
-
-class HoldActor(BaseCallback):
-    """PPO's warm-up: the actor's own weights (and its log-std) get no gradient for the first ``steps``,
-    so the value function learns the base's time-to-go before the policy's advantages are trusted."""
-
-    def __init__(self, steps: int):
-        super().__init__()
-        self.steps, self.held = int(steps), None
-
-    def _actor_parameters(self):
-        policy = self.model.policy
-        return [policy.log_std, *policy.action_net.parameters(), *policy.mlp_extractor.policy_net.parameters()]
-
-    def _set(self, trainable: bool) -> None:
-        for parameter in self._actor_parameters():
-            parameter.requires_grad_(trainable)
-        self.held = not trainable
-
-    def _on_training_start(self) -> None:
-        self._set(self.steps <= 0)
-
-    def _on_step(self) -> bool:
-        if self.held and self.num_timesteps >= self.steps:
-            self._set(True)
-        return True
 
 
 def main() -> None:
@@ -88,6 +48,10 @@ def main() -> None:
     parser.add_argument("--algo", choices=("sac", "ppo"), default="sac",
                         help="ppo: on-policy, its advantages from a learned time-to-go (a state value)")
     parser.add_argument("--fail-penalty", type=float, default=0.0, help="reward lost by an episode ending unplaced")
+    parser.add_argument("--block-episodes", action="store_true",
+                        help="each placed block ends the learner's episode; the build goes on (agents.block_episodes)")
+    parser.add_argument("--end-when-disturbed", type=int, default=0,
+                        help="training env: end an episode once the tower stays disturbed this many steps")
     parser.add_argument("--n-steps", type=int, default=2048, help="ppo: env steps per update")
     parser.add_argument("--resume", type=Path, help="ppo: a checkpoint of this run to go on from (to --steps in all)")
     parser.add_argument("--eval-blocks", type=int, default=3, help="blocks per evaluation episode")
@@ -108,11 +72,13 @@ def main() -> None:
     env_kwargs = dict(action_mode="cartesian", blocks_per_episode=args.blocks, start_layers="random",
                       reward_type="sparse")
     base = load_model(args.base)
-    env = gym.make("JengaTower-v0", **env_kwargs)
+    env = gym.make("JengaTower-v0", **env_kwargs, end_when_disturbed=args.end_when_disturbed)
     if args.shaping:
         env = PaceShaping(env, args.gamma)
     if args.fail_penalty:
         env = FailurePenalty(env, args.fail_penalty)
+    if args.block_episodes:
+        env = BlockEpisodes(env)
     env = ResidualEnv(env, base, args.scale, args.gate, args.cost)
     if args.algo == "sac":
         model = SAC("MultiInputPolicy", env, gamma=args.gamma, learning_rate=args.lr, buffer_size=300_000,
@@ -122,16 +88,14 @@ def main() -> None:
         hold = DemoAnchor(None, hold_steps=args.hold, bc_steps=0)
     elif args.resume:  # its weights and optimizer state; the rollout buffer starts empty
         model = PPO.load(args.resume, env=env, device="cpu")
-        hold = HoldActor(args.hold)
+        hold = HoldPolicy(args.hold)
     else:
         model = PPO("MultiInputPolicy", env, gamma=args.gamma, learning_rate=args.lr, n_steps=args.n_steps,
                     batch_size=256, n_epochs=10, clip_range=0.1, target_kl=0.02, ent_coef=0.0, seed=args.seed,
                     device="cpu", policy_kwargs=dict(net_arch=[256, 256], features_extractor_class=JengaFeatures,
                                                      log_std_init=args.log_std))
-        with torch.no_grad():  # the residual starts at zero: the first actions are the clone's, plus noise
-            model.policy.action_net.weight.zero_()
-            model.policy.action_net.bias.zero_()
-        hold = HoldActor(args.hold)
+        zero_residual_actor(model, args.log_std)  # the first actions are the clone's, plus noise
+        hold = HoldPolicy(args.hold)
     eval_env = gym.make("JengaTower-v0", **{**env_kwargs, "blocks_per_episode": args.eval_blocks})
 
     def evaluate(step: int) -> None:

@@ -1,0 +1,25 @@
+# A residual on the frozen cartesian clone, trained by PPO for pace (fewer steps per block). The clone acts;
+# PPO adds a bounded correction to its motion (never to its suction), starting at zero. Its critic is a state
+# value: with gamma 1 and the sparse reward it learns the steps still to go, and each block's return is its
+# own (block_episodes), from every state a build meets. Failures cost 200 (fail_penalty), so none is quicker
+# than a placement. The periodic evaluation (and the best model) are 18 whole layers, one from each layer.
+JengaTower-v0:
+  n_timesteps: 300000
+  n_envs: 1
+  env_kwargs: {action_mode: cartesian, blocks_per_episode: 3, start_layers: random, reward_type: sparse,
+               end_when_disturbed: 96}
+  eval_episodes: 0
+  chain_eval: {episodes: 18, env_kwargs: {blocks_per_episode: 3, end_when_disturbed: 0}}
+  residual: {base: models/bc_sac_JengaTower-v0.zip, scale: 1.0, gate: speed_off_tower, fail_penalty: 200,
+             block_episodes: true, hold_steps: 20480, log_std: -1.0}
+  policy: MultiInputPolicy
+  n_steps: 2048
+  batch_size: 256
+  n_epochs: 10
+  gamma: 1.0
+  gae_lambda: 0.95
+  clip_range: 0.1
+  target_kl: 0.02
+  learning_rate: 0.0003
+  ent_coef: 0.0
+  policy_kwargs: {net_arch: [256, 256], features_extractor_class: agents.features.JengaFeatures, log_std_init: -1.0}
