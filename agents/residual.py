@@ -44,9 +44,10 @@ def _check_scale(scale: float) -> float:
     return float(scale)
 
 
-GATES = ("none", "speed", "transit", "speed_off_tower")
+GATES = ("none", "speed", "transit", "speed_off_tower", "speed_off_tower_moving")
 TRANSIT = 0.95  # the "transit" gate opens while the base drives a motion axis at this much of its limit, or more
 OVER_TOWER = ExpertSettings.tower_radius  # m: an empty cup this close (x-y) to the slot is leaving the tower
+AT_REST = 1e-3  # rad/s and rad: joints slower than this and this close to their goal are at rest
 
 
 def _check_gate(gate: str) -> str:
@@ -63,6 +64,14 @@ def _leaving_the_tower(observation) -> bool:
     return not held and float(np.hypot(*off)) < OVER_TOWER
 
 
+def _at_rest(observation) -> bool:
+    """Whether the arm stands still at its joint goal: at the start, or where the commanded motion is one
+    the arm cannot make (an unreachable target leaves the goal where it was)."""
+    o = np.asarray(observation["observation"] if isinstance(observation, dict) else observation)
+    still = float(np.max(np.abs(obs_field(o, "joint_velocities")))) < AT_REST
+    return still and float(np.max(np.abs(obs_field(o, "joint_goal") - obs_field(o, "joint_angles")))) < AT_REST
+
+
 def combine(base_action: np.ndarray, residual: np.ndarray, scale: float, gate: str = "none",
             observation=None) -> np.ndarray:
     """The executed action: the base's motion plus ``scale`` times the residual, clipped to [-1, 1];
@@ -74,15 +83,19 @@ def combine(base_action: np.ndarray, residual: np.ndarray, scale: float, gate: s
     motion axis at its limit (``TRANSIT``), i.e. on the way between the feeder and the tower, and never in
     the fine work at either end; ``"speed_off_tower"``: as ``"speed"``, and closed while the cup is empty
     over the tower (``OVER_TOWER``), the states after a release that a policy trained on single blocks never
-    meets; it reads ``observation`` (one observation of the env's, a dict or its vector)."""
+    meets; ``"speed_off_tower_moving"``: as ``"speed_off_tower"``, and closed while the arm is at rest
+    (:data:`AT_REST`), so that a residual cannot hold the arm in place by adding up to a motion it cannot
+    make (near the top of the reach the cartesian controller then keeps its goal, and a deterministic
+    policy sees the same observation for ever). The last two read ``observation`` (one observation of the
+    env's, a dict or its vector)."""
     action = np.array(base_action, dtype=np.float32, copy=True)
     speed = float(np.max(np.abs(action[:-1])))
-    if gate == "speed_off_tower":
+    if gate in ("speed_off_tower", "speed_off_tower_moving"):
         if observation is None:
-            raise ValueError("the 'speed_off_tower' gate reads the observation: pass observation=")
-        if _leaving_the_tower(observation):
+            raise ValueError(f"the {gate!r} gate reads the observation: pass observation=")
+        if _leaving_the_tower(observation) or (gate == "speed_off_tower_moving" and _at_rest(observation)):
             return action
-    if gate in ("speed", "speed_off_tower"):
+    if gate in ("speed", "speed_off_tower", "speed_off_tower_moving"):
         scale = scale * speed
     elif gate == "transit" and speed < TRANSIT:
         return action

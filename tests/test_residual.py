@@ -27,8 +27,8 @@ def test_the_gates_open_where_they_say():
     np.testing.assert_array_equal(combine(fine, residual, 1.0, "transit"), fine)  # closed: the base alone
     np.testing.assert_allclose(combine(fine, residual, 1.0, "speed"), [0.2, 0.1, 0.0, 0.0, 1.0], atol=1e-7)
     np.testing.assert_allclose(combine(fine, residual, 1.0, "none"), [0.2, 0.5, 0.4, 0.0, 1.0], atol=1e-7)
-    with pytest.raises(ValueError, match=r"gate must be one of \['none', 'speed', 'transit', 'speed_off_tower'\], "
-                                         r"got 'fast'"):
+    with pytest.raises(ValueError, match=r"gate must be one of \['none', 'speed', 'transit', 'speed_off_tower', "
+                                         r"'speed_off_tower_moving'\], got 'fast'"):
         ResidualEnv(gym.make("JengaTower-v0"), _Still(), gate="fast")
 
 
@@ -50,6 +50,27 @@ def test_the_off_tower_gate_closes_only_for_an_empty_cup_over_the_tower():
                                combine(base, residual, 1.0, "speed"))
     with pytest.raises(ValueError, match="reads the observation"):
         combine(base, residual, 1.0, "speed_off_tower")
+
+
+def test_the_moving_gate_closes_while_the_arm_stands_at_its_goal():
+    """Where a combined motion is one the arm cannot make, the controller keeps its goal and the arm stands:
+    the moving gate then lets the base act alone, and the arm moves on."""
+    obs, _ = gym.make("JengaTower-v0", blocks_per_episode=1, start_layers=4).reset(seed=3)
+    o = obs["observation"].copy()
+    velocity, goal, angles = (slice(*_field(n)) for n in ("joint_velocities", "joint_goal", "joint_angles"))
+    base = np.array([1.0, 0.0, 0.2, 0.0, 1.0], dtype=np.float32)
+    residual = np.array([0.0, 0.5, 0.5, 0.0])
+    o[velocity], o[goal] = 0.0, o[angles] + 5e-4  # at rest at its goal (the servo's dead band)
+    np.testing.assert_array_equal(combine(base, residual, 1.0, "speed_off_tower_moving", o), base)
+    np.testing.assert_allclose(combine(base, residual, 1.0, "speed_off_tower", o), [1.0, 0.5, 0.7, 0.0, 1.0])
+    o[velocity] = 0.01  # moving: the off-tower gate's action
+    np.testing.assert_allclose(combine(base, residual, 1.0, "speed_off_tower_moving", o),
+                               combine(base, residual, 1.0, "speed_off_tower", o))
+    o[velocity], o[goal] = 0.0, o[angles] + 0.01  # still, but its goal elsewhere: about to move
+    np.testing.assert_allclose(combine(base, residual, 1.0, "speed_off_tower_moving", o),
+                               combine(base, residual, 1.0, "speed_off_tower", o))
+    with pytest.raises(ValueError, match="'speed_off_tower_moving' gate reads the observation"):
+        combine(base, residual, 1.0, "speed_off_tower_moving")
 
 
 @pytest.mark.parametrize("mode", ["cartesian", "joint"])
