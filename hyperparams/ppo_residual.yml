@@ -1,17 +1,18 @@
-# A residual on the frozen cartesian clone, trained by PPO for pace (fewer steps per block). The clone acts;
-# PPO adds a bounded correction to its motion (never to its suction), starting at zero. Its critic is a state
-# value: with gamma 1 and the sparse reward it learns the steps still to go, and each block's return is its
-# own (block_episodes), from every state a build meets. Failures cost 200 (fail_penalty), so none is quicker
-# than a placement. The periodic evaluation (and the best model) are 18 whole layers, one from each layer.
+# A residual on the frozen cartesian clone, trained by PPO for pace (fewer steps per block; not shipped: on
+# whole towers it is faster than the clone but loses towers, results/experiments/residual_sac). The clone
+# acts; PPO adds up to the clone's own speed to its motion (never to its suction), starting at zero. Its
+# critic is a state value: with gamma 1 and the sparse reward it learns the steps still to go. Failures
+# cost 200 (fail_penalty), so none is quicker than a placement. Single-block episodes: on 3-block chains
+# cut into per-block episodes (block_episodes: true) the pace was learned far more slowly. The periodic
+# evaluation, and so best_model.zip, is 18 whole layers, one from each layer of the tower.
 JengaTower-v0:
   n_timesteps: 300000
   n_envs: 1
-  env_kwargs: {action_mode: cartesian, blocks_per_episode: 3, start_layers: random, reward_type: sparse,
-               end_when_disturbed: 96}
+  env_kwargs: {action_mode: cartesian, blocks_per_episode: 1, start_layers: random, reward_type: sparse}
   eval_episodes: 0
-  chain_eval: {episodes: 18, env_kwargs: {blocks_per_episode: 3, end_when_disturbed: 0}}
+  chain_eval: {episodes: 18, env_kwargs: {blocks_per_episode: 3}}
   residual: {base: models/bc_sac_JengaTower-v0.zip, scale: 1.0, gate: speed_off_tower, fail_penalty: 200,
-             block_episodes: true, hold_steps: 20480, log_std: -1.0}
+             block_episodes: false, hold_steps: 20480, log_std: -1.0}
   policy: MultiInputPolicy
   n_steps: 2048
   batch_size: 256

@@ -24,12 +24,13 @@ BASE = REPO / "models" / "bc_sac_JengaTower-v0.zip"
 
 
 def _tiny(tmp_path: Path, **residual) -> Path:
-    """The shipped entry shrunk: 40-step blocks, tiny networks and updates; its evaluations dropped (the
-    periodic one is the tests' own: one 1-block episode)."""
+    """The shipped entry shrunk: 3-block episodes of 40 steps a block, cut into per-block episodes (so every
+    wrapper of the recipe runs), tiny networks and updates; its evaluations dropped (the periodic one is the
+    tests' own: one episode)."""
     hp = yaml.safe_load((REPO / "hyperparams" / "ppo_residual.yml").read_text())[ENV]
-    hp["env_kwargs"] = {**hp["env_kwargs"], "steps_per_block": 40}
+    hp["env_kwargs"] = {**hp["env_kwargs"], "blocks_per_episode": 3, "steps_per_block": 40}
     hp["policy_kwargs"] = {**hp["policy_kwargs"], "net_arch": [32, 32]}
-    hp["residual"] = {**hp["residual"], "base": str(BASE), **residual}
+    hp["residual"] = {**hp["residual"], "base": str(BASE), "block_episodes": True, **residual}
     hp.pop("chain_eval")
     hp.update(n_steps=64, batch_size=32, n_epochs=2, eval_episodes=1)
     path = tmp_path / "ppo_residual.yml"
