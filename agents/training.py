@@ -192,6 +192,8 @@ class TrainConfig:
         if self.residual is not None and (self.algo != "ppo" or self.demos or self.pretrain_epochs):
             raise ValueError(f"a residual entry trains PPO on a frozen base, with no demonstrations of its own (got "
                              f"algo {self.algo!r}, demos {self.demos!r}, pretrain_epochs {self.pretrain_epochs})")
+        if self.residual is not None and self.resume is None:
+            find_base(self.residual.base)  # a missing base is named before a run folder is made
         if self.anchored and not self.demos:
             raise ValueError("hold_actor_steps and bc_steps need demonstrations: give --demos or a demos entry in "
                              "the YAML")

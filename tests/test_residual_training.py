@@ -95,4 +95,5 @@ def test_a_missing_base_is_named(tmp_path, capsys):
     with pytest.raises(SystemExit) as exc:
         _train(_tiny(tmp_path, base="models/nowhere.zip"), tmp_path / "logs", 64)
     assert exc.value.code == 2 and "residual.base 'models/nowhere.zip': no such model" in capsys.readouterr().err
-    assert ResidualSettings.from_yaml(None) is None
+    assert not list((tmp_path / "logs").glob("*/*_*"))
+    assert ResidualSettings.from_yaml(None) is None  # no entry: a policy of its own
