@@ -237,11 +237,7 @@ class ResidualSettings:
 
 def residual_env(env: gym.Env, base, settings: ResidualSettings) -> ResidualEnv:
     """``env`` as the residual trains in it: the failure penalty and the per-block episodes that
-    ``settings`` asks for, inside :class:`ResidualEnv` on ``base`` (a model, or a model's path)."""
-    if isinstance(base, str | Path):
-        from agents.policies import load_model  # SB3: only when a base is loaded here
-
-        base = load_model(base)
+    ``settings`` asks for, inside :class:`ResidualEnv` on the frozen policy ``base``."""
     if settings.fail_penalty:
         env = FailurePenalty(env, settings.fail_penalty)
     if settings.block_episodes:

@@ -356,6 +356,15 @@ def make_env(env_id: str, env_kwargs: dict, n_envs: int, seed: int, wrapper=None
                         vec_env_cls=SubprocVecEnv if n_envs > 1 else DummyVecEnv, wrapper_class=wrapper)
 
 
+def _residual_training_env(env: gym.Env, base: str, settings):
+    """The residual's training env on the base model at ``base`` (by a name of this module, so that a
+    ``SubprocVecEnv`` worker unpickles it and loads the base itself)."""
+    from agents.policies import load_model
+    from agents.residual import residual_env
+
+    return residual_env(env, load_model(base), settings)
+
+
 def find_base(path: str) -> Path:
     """A residual's base model: ``path`` as given (from the working directory), else from the checkout.
 
@@ -473,13 +482,13 @@ class Experiment:
         import shutil
 
         from agents.policies import load_model
-        from agents.residual import ResidualPolicy, residual_env
+        from agents.residual import ResidualPolicy
 
         copy = self.run_folder / RESIDUAL_BASE
         if not copy.exists():
             atomic_write(copy, lambda tmp: shutil.copyfile(find_base(residual.base), tmp))
         base = load_model(copy)
-        wrapper = partial(residual_env, base=str(copy), settings=residual)
+        wrapper = partial(_residual_training_env, base=str(copy), settings=residual)
 
         def acting(model):
             return ResidualPolicy(base, model, residual.scale, residual.gate)
