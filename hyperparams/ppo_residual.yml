@@ -23,4 +23,4 @@ JengaTower-v0:
   target_kl: 0.02
   learning_rate: 0.0003
   ent_coef: 0.0
-  policy_kwargs: {net_arch: [256, 256], features_extractor_class: agents.features.JengaFeatures, log_std_init: -1.0}
+  policy_kwargs: {net_arch: [256, 256], features_extractor_class: agents.features.JengaFeatures}

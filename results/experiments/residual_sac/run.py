@@ -19,13 +19,12 @@ from stable_baselines3 import PPO, SAC
 from stable_baselines3.common.callbacks import BaseCallback
 
 import jenga_gym  # noqa: F401  (registers the environment)
-from agents.block_episodes import BlockEpisodes
 from agents.features import JengaFeatures
 from agents.finetune import DemoAnchor, HoldPolicy
 from agents.policies import load_model
-from agents.residual import GATES, ResidualEnv, ResidualPolicy, save_residual, zero_residual_actor
+from agents.residual import GATES, ResidualPolicy, ResidualSettings, residual_env, save_residual, zero_residual_actor
 from agents.rollout import run_episode
-from agents.shaping import FailurePenalty, PaceShaping
+from agents.shaping import PaceShaping
 
 EVAL_SEED = 50_000  # the evaluation episodes' seeds: no training episode uses them
 
@@ -75,11 +74,8 @@ def main() -> None:
     env = gym.make("JengaTower-v0", **env_kwargs, end_when_disturbed=args.end_when_disturbed)
     if args.shaping:
         env = PaceShaping(env, args.gamma)
-    if args.fail_penalty:
-        env = FailurePenalty(env, args.fail_penalty)
-    if args.block_episodes:
-        env = BlockEpisodes(env)
-    env = ResidualEnv(env, base, args.scale, args.gate, args.cost)
+    env = residual_env(env, base, ResidualSettings(base=args.base, scale=args.scale, gate=args.gate, cost=args.cost,
+                                                   fail_penalty=args.fail_penalty, block_episodes=args.block_episodes))
     if args.algo == "sac":
         model = SAC("MultiInputPolicy", env, gamma=args.gamma, learning_rate=args.lr, buffer_size=300_000,
                     batch_size=256, learning_starts=0, seed=args.seed, device="cpu",
