@@ -40,6 +40,7 @@ from agents.io import atomic_write
 from jenga_gym.extras import exits_on_missing_extra
 from jenga_gym.feasibility import PoseLoad, PoseReach, load_table, reach_table
 from jenga_gym.kinematics import JOINT_NAMES, ArmSpec
+from jenga_gym.pace import pace_limit
 from jenga_gym.sim.scene import FeederConfig
 from jenga_gym.tower import TowerLayout
 
@@ -223,9 +224,13 @@ def assess(design: Design, builds: int = 2, seed: int = 0, ray_address: str | No
         done = ray_map(_build_task, [(design, seed + k) for k in range(builds)], ray_address, desc="builds",
                        progress=progress)
     ok, line = verdict(reach, loads, done, carry_rise(design.layout))
+    pace = {}
+    if all(r.reachable for r in reach):
+        pace = {str(mode): pace_limit(design.arm, design.layout, design.feeder, mode).as_dict()
+                for mode in ("cartesian", "joint", None)}
     return {"design": _design_dict(design), "builds_tower": ok, "verdict": line,
             "reach": [r.as_dict() for r in reach], "load": [load.as_dict() for load in loads], "builds": done,
-            "wall_seconds": time.perf_counter() - start}
+            "pace_limit": pace, "wall_seconds": time.perf_counter() - start}
 
 
 def _design_dict(design: Design) -> dict:
@@ -301,6 +306,13 @@ def reach_markdown(result: dict) -> str:
                          f"{r['binding_joint']} | {1000 * r['edge_distance']:.0f} | {1000 * r['rise']:.0f} | {ratio} |")
         else:
             lines.append(f"| {r['name']} | **no** | - | - | - | - | - | - |")
+    pace = result.get("pace_limit")
+    if pace:
+        c, j, servo = pace["cartesian"], pace["joint"], pace["None"]
+        lines += ["", f"No build can be faster than {c['steps_per_block']:.1f} control steps per block in cartesian "
+                  f"mode ({c['seconds_per_block']:.2f} s), {j['steps_per_block']:.1f} in joint mode "
+                  f"({j['seconds_per_block']:.2f} s), {servo['steps_per_block']:.1f} on the servos' limits alone "
+                  "(jenga_gym.pace: rest-to-rest moves, no obstacle)."]
     if result["builds"]:
         lines += ["", "| seed | built | blocks | sim s per block | wall s |", "|---|---|---|---|---|"]
         lines += [f"| {b['seed']} | {'yes' if b['success'] else 'no'} | {b['blocks_placed']}/{b['blocks']} | "

@@ -70,12 +70,17 @@ def test_the_command_builds_the_tower_with_the_default_arm(tmp_path, capsys):
     assert result["verdict"].startswith("builds: 1/1 towers")
     assert (tmp_path / "reach.png").stat().st_size > 10_000
     assert "| slot 53 | yes |" in (tmp_path / "assessment.md").read_text()
-    assert "builds: 1/1" in capsys.readouterr().out
+    # The expert's build is a real one, so it cannot beat the pace limit (it takes about 2.7 times as long).
+    limit = result["pace_limit"]["cartesian"]["seconds_per_block"]
+    assert limit < result["builds"][0]["sim_seconds_per_block"] < 4 * limit
+    out = capsys.readouterr().out
+    assert "builds: 1/1" in out and "No build can be faster than 40.7 control steps per block in cartesian" in out
 
 
 def test_a_tower_out_of_reach_is_a_verdict_not_a_traceback(tmp_path, capsys):
     assert main(["--tower", "0.6,0.6", "--builds", "0", "--output", str(tmp_path), "--no-progress"]) == 0
-    assert "does not build: 54 pose(s) unreachable" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "does not build: 54 pose(s) unreachable" in out and "No build can be faster" not in out
 
 
 @pytest.mark.parametrize("argv, message", [

@@ -11,10 +11,11 @@ from jenga_gym.kinematics import ArmSpec
 from jenga_gym.sim.world import World
 from jenga_gym.urdf import arm_urdf, urdf_file
 
-__all__ = ["Arm"]
+__all__ = ["Arm", "SERVO_ACCELERATION"]
 
 TOOL_LINK_INDEX = 5  # PyBullet link index of frame {E} (links 0..4 are link1..link5)
 JOINT_INDICES = (0, 1, 2, 3, 4)
+SERVO_ACCELERATION = 12.0  # rad/s^2: each servo's acceleration limit (the speed limits are ArmSpec's)
 
 
 class Arm:
@@ -26,7 +27,7 @@ class Arm:
     :param position_gain: PyBullet's position-control gain of the servos
     """
 
-    def __init__(self, world: World, spec: ArmSpec | None = None, max_acceleration: float = 12.0,
+    def __init__(self, world: World, spec: ArmSpec | None = None, max_acceleration: float = SERVO_ACCELERATION,
                  position_gain: float = 0.3):
         self.world = world
         self.spec = spec or ArmSpec()
