@@ -44,7 +44,7 @@ def _check_scale(scale: float) -> float:
     return float(scale)
 
 
-GATES = ("none", "speed", "transit", "speed_off_tower", "speed_off_tower_moving")
+GATES = ("none", "speed", "transit", "speed_off_tower", "speed_off_tower_moving", "speed_away_from_tower")
 TRANSIT = 0.95  # the "transit" gate opens while the base drives a motion axis at this much of its limit, or more
 OVER_TOWER = ExpertSettings.tower_radius  # m: an empty cup this close (x-y) to the slot is leaving the tower
 AT_REST = 1e-3  # rad/s and rad: joints slower than this and this close to their goal are at rest
@@ -56,12 +56,17 @@ def _check_gate(gate: str) -> str:
     return gate
 
 
+def _over_the_tower(observation) -> bool:
+    """Whether the cup is over the tower (within :data:`OVER_TOWER` of the slot, x-y)."""
+    o = np.asarray(observation["observation"] if isinstance(observation, dict) else observation)
+    off = obs_field(o, "tool_position")[:2] - obs_field(o, "slot_position")[:2]
+    return float(np.hypot(*off)) < OVER_TOWER
+
+
 def _leaving_the_tower(observation) -> bool:
     """Whether the cup is empty and over the tower: just after a release, on the way off the top layer."""
     o = np.asarray(observation["observation"] if isinstance(observation, dict) else observation)
-    held = obs_field(o, "suction_on_held")[1] > 0.5
-    off = obs_field(o, "tool_position")[:2] - obs_field(o, "slot_position")[:2]
-    return not held and float(np.hypot(*off)) < OVER_TOWER
+    return obs_field(o, "suction_on_held")[1] <= 0.5 and _over_the_tower(o)
 
 
 def _at_rest(observation) -> bool:
@@ -86,19 +91,25 @@ def combine(base_action: np.ndarray, residual: np.ndarray, scale: float, gate: s
     meets; ``"speed_off_tower_moving"``: as ``"speed_off_tower"``, and closed while the arm is at rest
     (:data:`AT_REST`), so that a residual cannot hold the arm in place by adding up to a motion it cannot
     make (near the top of the reach the cartesian controller then keeps its goal, and a deterministic
-    policy sees the same observation for ever). The last two read ``observation`` (one observation of the
-    env's, a dict or its vector)."""
+    policy sees the same observation for ever); ``"speed_away_from_tower"``: as ``"speed"``, and closed
+    whenever the cup is over the tower, carrying a block or not, so every placement and every departure from
+    the tower is the base's alone. The last three read ``observation`` (one observation of the env's, a dict
+    or its vector)."""
     action = np.array(base_action, dtype=np.float32, copy=True)
     speed = float(np.max(np.abs(action[:-1])))
-    if gate in ("speed_off_tower", "speed_off_tower_moving"):
+    if gate in ("speed_off_tower", "speed_off_tower_moving", "speed_away_from_tower"):
         if observation is None:
             raise ValueError(f"the {gate!r} gate reads the observation: pass observation=")
-        if _leaving_the_tower(observation) or (gate == "speed_off_tower_moving" and _at_rest(observation)):
+        if gate == "speed_away_from_tower":
+            if _over_the_tower(observation):
+                return action
+        elif _leaving_the_tower(observation) or (gate == "speed_off_tower_moving" and _at_rest(observation)):
             return action
-    if gate in ("speed", "speed_off_tower", "speed_off_tower_moving"):
+    if gate == "transit":
+        if speed < TRANSIT:
+            return action
+    elif gate != "none":  # every gate but these two bounds the residual by the base's own speed
         scale = scale * speed
-    elif gate == "transit" and speed < TRANSIT:
-        return action
     motion = action[:-1] + scale * np.asarray(residual, dtype=np.float32)
     action[:-1] = np.clip(motion, -1.0, 1.0)
     return action

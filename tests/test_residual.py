@@ -28,7 +28,7 @@ def test_the_gates_open_where_they_say():
     np.testing.assert_allclose(combine(fine, residual, 1.0, "speed"), [0.2, 0.1, 0.0, 0.0, 1.0], atol=1e-7)
     np.testing.assert_allclose(combine(fine, residual, 1.0, "none"), [0.2, 0.5, 0.4, 0.0, 1.0], atol=1e-7)
     with pytest.raises(ValueError, match=r"gate must be one of \['none', 'speed', 'transit', 'speed_off_tower', "
-                                         r"'speed_off_tower_moving'\], got 'fast'"):
+                                         r"'speed_off_tower_moving', 'speed_away_from_tower'\], got 'fast'"):
         ResidualEnv(gym.make("JengaTower-v0"), _Still(), gate="fast")
 
 
@@ -50,6 +50,23 @@ def test_the_off_tower_gate_closes_only_for_an_empty_cup_over_the_tower():
                                combine(base, residual, 1.0, "speed"))
     with pytest.raises(ValueError, match="reads the observation"):
         combine(base, residual, 1.0, "speed_off_tower")
+
+
+def test_the_away_from_tower_gate_closes_over_the_tower_with_or_without_a_block():
+    obs, _ = gym.make("JengaTower-v0", blocks_per_episode=1, start_layers=4).reset(seed=3)
+    o = obs["observation"].copy()
+    slot, tool, held = (slice(*_field(n)) for n in ("slot_position", "tool_position", "suction_on_held"))
+    base = np.array([1.0, 0.0, 0.2, 0.0, 1.0], dtype=np.float32)
+    residual = np.array([0.0, 0.5, 0.0, 0.0])
+    for holding in ([1.0, 1.0], [0.0, 0.0]):  # setting a block down, and just after its release
+        o[held] = holding
+        o[tool] = o[slot] + np.array([0.05, 0.0, 0.06])
+        np.testing.assert_array_equal(combine(base, residual, 1.0, "speed_away_from_tower", o), base)
+        o[tool] = o[slot] + np.array([0.10, 0.0, 0.06])  # beyond the tower's radius: the speed gate's bound
+        np.testing.assert_allclose(combine(base, residual, 1.0, "speed_away_from_tower", o),
+                                   combine(base, residual, 1.0, "speed"))
+    with pytest.raises(ValueError, match="reads the observation"):
+        combine(base, residual, 1.0, "speed_away_from_tower")
 
 
 def test_the_moving_gate_closes_while_the_arm_stands_at_its_goal():
