@@ -54,12 +54,15 @@ def _closing(folder: Path) -> dict[str, Any] | None:
             "expert_block_success": expert.get("block_success")}
 
 
-def _evaluations(folder: Path) -> tuple[np.ndarray, np.ndarray] | None:
-    """(timesteps (n,), success rate (n,) over the episodes of each evaluation), or None."""
-    steps, successes = read_evaluations(folder)
-    if not steps:
-        return None
-    return np.asarray(steps, dtype=int), np.asarray(successes, dtype=float).reshape(len(steps), -1).mean(axis=1)
+def _evaluations(folder: Path) -> tuple[np.ndarray, np.ndarray, str] | None:
+    """(timesteps (n,), success rate (n,) over the episodes of each evaluation, the track), or None: the
+    single-block track, else (a run with ``eval_episodes: 0``) the chained one's complete episodes."""
+    for track in ("single", "chain"):
+        steps, successes = read_evaluations(folder, track)
+        if steps and np.size(successes):
+            rates = np.asarray(successes, dtype=float).reshape(len(steps), -1).mean(axis=1)
+            return np.asarray(steps, dtype=int), rates, track
+    return None
 
 
 def _towers(folder: Path, which: int) -> dict[str, Any] | None:
@@ -98,7 +101,8 @@ def collect_runs(log_folder: str | Path) -> list[dict[str, Any]]:
             "algo": config.get("algo", folder.parent.name), "env": config.get("env", folder.name.rsplit("_", 1)[0]),
             "seed": config.get("seed"), "run": str(folder.relative_to(root)), "steps": steps_done(folder),
             "target_steps": config.get("n_timesteps"), "closing": _closing(folder),
-            "last_eval": None if curve is None else {"timesteps": int(curve[0][-1]), "success": float(curve[1][-1])},
+            "last_eval": None if curve is None else {"timesteps": int(curve[0][-1]), "success": float(curve[1][-1]),
+                                                     "track": curve[2]},
             "first_towers": _towers(folder, 0),
             "last_towers": _towers(folder, -1),
             "wall_seconds": sweep_wall if sweep_wall is not None else session_wall,
@@ -209,6 +213,8 @@ def _markdown(groups: dict[str, list[dict]], aggregates: dict, reps: int) -> str
                 f"{_with_ci(c.get('tower_success'), c.get('tower_success_ci95'))} of {c['tower_episodes']}"
             closing = "-" if not c else f"{_with_ci(c['block_success'], c['block_success_ci95'])} of {c['episodes']}"
             last = "-" if not r["last_eval"] else f"{r['last_eval']['success']:.1%} at {r['last_eval']['timesteps']}"
+            if r["last_eval"] and r["last_eval"].get("track") == "chain":
+                last += " (chained episodes complete)"
             towers, first = _builds(r["last_towers"]), _builds(r["first_towers"], " at {timesteps}")
             wall = "-" if r["wall_seconds"] is None else f"{float(r['wall_seconds']) / 60:.1f} min"
             steps = f"{r['steps']}/{r['target_steps']}"

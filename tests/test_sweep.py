@@ -508,6 +508,21 @@ def test_summary_of_clone_only_runs(tmp_path):
     assert "| SAC | last periodic evaluation, whole tower | 3 | 90.0% [" in (tmp_path / "sweep_summary.md").read_text()
 
 
+def test_summary_of_runs_whose_periodic_evaluation_is_chained_only(tmp_path):
+    # eval_episodes: 0 and a chain_eval (hyperparams/ppo_residual.yml): the chained episodes are the curve.
+    for seed, last in ((1, 14), (2, 18)):
+        folder = _write_run(tmp_path, "ppo", seed, [0, 100], [], None, episodes=0)
+        complete = [[1.0] * 18, [1.0] * last + [0.0] * (18 - last)]
+        blocks = [[1.0] * 54, [1.0] * (3 * last) + [0.0] * (54 - 3 * last)]
+        write_evaluations(folder, [0, 100], complete, "chain", blocks)
+    summary = summarize_sweep(tmp_path, reps=REPS, seed=0)
+    last = summary["aggregates"]["PPO"]["last_eval_success"]
+    assert last["n"] == 2 and last["mean"] == pytest.approx((14 + 18) / 36)
+    assert summary["curves"]["PPO"]["mean"] == pytest.approx([1.0, (14 + 18) / 36])
+    markdown = (tmp_path / "sweep_summary.md").read_text()
+    assert "nan" not in markdown and "| 77.8% at 100 (chained episodes complete) |" in markdown
+
+
 def test_curve_band_on_different_evaluation_steps():
     a = ([0, 100, 200, 300], [0.0, 0.2, 0.4, 0.6])
     b = ([0, 150, 300], [0.0, 0.6, 0.6])
