@@ -10,10 +10,10 @@ control step: 15 mm per axis and 0.15 rad of heading in cartesian mode, 0.05 rad
 (:data:`jenga_gym.envs.controllers.ACTION_SCALES`).
 
 The carry turns the block from the feeder's heading to its slot's (the cup's heading follows ``q1 - q5``);
-on the way back the next grasp may take any heading, so q5 need not turn. The grasp takes one step (the
-suction command); the release's settling steps overlap the way back. The bound ignores every obstacle
-(a leg is a straight move, through the tower's top if need be) and the seal's contact, so a real build can
-only be slower.
+on the way back the next grasp may take any heading, so q5 need not turn. The grasp and the release take
+a step each (the suction commands); the block's settling steps after the release overlap the way back.
+The bound ignores every obstacle (a leg is a straight move, through the tower's top if need be) and the
+seal's contact, so a real build can only be slower: it is a floor, not a target.
 """
 
 from __future__ import annotations
@@ -33,7 +33,7 @@ from jenga_gym.tower import TowerLayout
 
 __all__ = ["PaceLimit", "move_time", "pace_limit"]
 
-GRASP_STEPS = 1  # the step whose suction command seals the cup on the block
+SUCTION_STEPS = 2  # per block: the step whose suction command seals the cup on it, and the one that lets go
 
 
 def move_time(distance, speed, acceleration: float) -> np.ndarray:
@@ -53,7 +53,7 @@ class PaceLimit:
     :param steps_per_block: the whole build's control steps per placed block, at least
     :param seconds_per_block: the same in simulated seconds
     :param cycle_steps: per slot, in build order, the least steps from the previous release (from home for
-        the first block) to this block's release: the way to the feeder, the grasp and the carry
+        the first block) through this block's: the way to the feeder, the grasp, the carry and the release
     :param control_dt: seconds per control step
     """
 
@@ -133,7 +133,7 @@ def pace_limit(spec: ArmSpec | None = None, layout: TowerLayout | None = None, f
         turn = float(fold_yaw(slot_yaw - feeder.yaw))  # the block's heading change, by its half-turn symmetry
         turn_q5 = float(fold_yaw((place.q[0] - pick.q[0]) - turn))  # the heading is 90 deg + q1 - q5
         fetch = _leg_steps(previous, pick, 0.0, 0.0, **leg)  # any grasp heading will do: q5 need not turn
-        cycles.append(fetch + GRASP_STEPS + _leg_steps(pick, place, turn_q5, turn, **leg))
+        cycles.append(fetch + SUCTION_STEPS + _leg_steps(pick, place, turn_q5, turn, **leg))
         previous = place
     per_block = sum(cycles) / len(cycles)
     return PaceLimit(action_mode, per_block, per_block * dt, tuple(cycles), dt)

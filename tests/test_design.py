@@ -74,7 +74,7 @@ def test_the_command_builds_the_tower_with_the_default_arm(tmp_path, capsys):
     limit = result["pace_limit"]["cartesian"]["seconds_per_block"]
     assert limit < result["builds"][0]["sim_seconds_per_block"] < 4 * limit
     out = capsys.readouterr().out
-    assert "builds: 1/1" in out and "No build can be faster than 40.7 control steps per block in cartesian" in out
+    assert "builds: 1/1" in out and "No build can be faster than 41.7 control steps per block in cartesian" in out
 
 
 def test_a_tower_out_of_reach_is_a_verdict_not_a_traceback(tmp_path, capsys):

@@ -11,6 +11,7 @@ import pytest
 
 from agents.rollout import run_episode
 from agents.scripted import ScriptedExpert
+from jenga_gym.envs.controllers import ACTION_SCALES
 from jenga_gym.kinematics import ArmSpec, UnreachableError
 from jenga_gym.pace import move_time, pace_limit
 from jenga_gym.sim.arm import SERVO_ACCELERATION, Arm
@@ -44,15 +45,20 @@ def test_the_simulated_servo_never_beats_the_move_time(turn):
         assert steps * physics.control_dt < 1.25 * bound + physics.control_dt
 
 
-def test_each_action_mode_only_adds_to_the_servo_bound():
+def test_each_action_mode_only_adds_to_the_servo_bound(monkeypatch):
     servo, cartesian, joint = (pace_limit(action_mode=m) for m in (None, "cartesian", "joint"))
     assert len(servo.cycle_steps) == TowerLayout().n_blocks
     for mode in (cartesian, joint):
         assert all(m >= s for m, s in zip(mode.cycle_steps, servo.cycle_steps, strict=True))
     assert cartesian.steps_per_block == pytest.approx(np.mean(cartesian.cycle_steps))
     assert cartesian.seconds_per_block == pytest.approx(cartesian.steps_per_block / 24.0)
-    # The expert builds at about 111 steps per block; the bound must leave it room, and be no triviality.
+    # The expert builds at about 110 steps per block; the bound must leave it room, and be no triviality.
     assert 20.0 < servo.steps_per_block < cartesian.steps_per_block < 80.0
+    # Faster servos lower the servos' floor; a smaller action step raises the cartesian one.
+    fast = ArmSpec(velocity_limits=(4.0, 4.0, 4.0, 6.0, 6.0))
+    assert pace_limit(fast, action_mode=None).steps_per_block < servo.steps_per_block
+    monkeypatch.setitem(ACTION_SCALES, "cartesian", ACTION_SCALES["cartesian"] / 2)
+    assert pace_limit(action_mode="cartesian").steps_per_block > 1.8 * cartesian.steps_per_block
 
 
 @pytest.mark.parametrize("mode", ["cartesian", "joint"])
