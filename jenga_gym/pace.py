@@ -30,6 +30,7 @@ from jenga_gym.sim.arm import SERVO_ACCELERATION
 from jenga_gym.sim.config import PhysicsConfig
 from jenga_gym.sim.scene import FeederConfig
 from jenga_gym.tower import TowerLayout
+from jenga_gym.validation import is_finite_number
 
 __all__ = ["PaceLimit", "move_time", "pace_limit"]
 
@@ -118,7 +119,7 @@ def pace_limit(spec: ArmSpec | None = None, layout: TowerLayout | None = None, f
     """
     if action_mode not in (None, *ACTION_SCALES):
         raise ValueError(f"action_mode must be one of {sorted(ACTION_SCALES)} or None, got {action_mode!r}")
-    if not (isinstance(acceleration, (int, float)) and math.isfinite(acceleration) and acceleration > 0):
+    if not (is_finite_number(acceleration) and acceleration > 0):
         raise ValueError(f"acceleration must be a positive number (rad/s^2), got {acceleration!r}")
     spec, layout, feeder = spec or ArmSpec(), layout or TowerLayout(), feeder or FeederConfig()
     dt = (physics or PhysicsConfig()).control_dt
