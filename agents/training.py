@@ -671,7 +671,9 @@ class Experiment:
                 curves[f"{name}, {label}"] = (steps, read_block_outcomes(self.run_folder, track))
         if not curves:
             return
-        title = f"{self.config.env_id}, periodic evaluation" if len(curves) > 1 else None
+        # The default title names single blocks: any chained track gets the general one.
+        only_single = list(curves) == [f"{name}, single block"]
+        title = None if only_single else f"{self.config.env_id}, periodic evaluation"
         fig = plot_learning_curve({k: (np.asarray(t), np.asarray(s)) for k, (t, s) in curves.items()},
                                   **({"title": title} if title else {}))
         atomic_write(self.run_folder / LEARNING_CURVE, lambda tmp: fig.savefig(tmp, dpi=100))
