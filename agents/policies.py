@@ -145,7 +145,7 @@ def load_policy(spec: str, env: gym.Env, algo: str | None = None, seed: int = 0)
         from agents.residual import ResidualPolicy, residual_base
 
         base = load_model(residual_base(model, spec), env=env)
-        return ResidualPolicy(base, model, settings["scale"], settings["gate"])
+        return ResidualPolicy(base, model, settings["scale"], settings["gate"], settings.get("turn", True))
     _check_spaces(model, env, spec)
     return model
 

@@ -50,6 +50,12 @@ OVER_TOWER = ExpertSettings.tower_radius  # m: an empty cup this close (x-y) to 
 AT_REST = 1e-3  # rad/s and rad: joints slower than this and this close to their goal are at rest
 
 
+def _check_flag(value: bool, name: str = "the residual's turn") -> bool:
+    if not isinstance(value, bool):
+        raise ValueError(f"{name} must be true or false, got {value!r}")
+    return value
+
+
 def _check_gate(gate: str) -> str:
     if gate not in GATES:
         raise ValueError(f"the residual's gate must be one of {list(GATES)}, got {gate!r}")
@@ -78,9 +84,11 @@ def _at_rest(observation) -> bool:
 
 
 def combine(base_action: np.ndarray, residual: np.ndarray, scale: float, gate: str = "none",
-            observation=None) -> np.ndarray:
+            observation=None, turn: bool = True) -> np.ndarray:
     """The executed action: the base's motion plus ``scale`` times the residual, clipped to [-1, 1];
-    the base's suction command (the last entry) unchanged.
+    the base's suction command (the last entry) unchanged. With ``turn`` false the residual's last motion
+    entry (the tool's turn: the heading in cartesian mode, q5 in joint mode) is dropped, so the base alone
+    decides how the cup is turned on a block, and so whether the grasp heading suits the slot.
 
     ``gate`` decides where the residual may act: ``"none"`` everywhere; ``"speed"``: its bound shrinks with
     the base's own speed (its largest motion entry), so where the base moves slowly (the last centimetres
@@ -110,7 +118,10 @@ def combine(base_action: np.ndarray, residual: np.ndarray, scale: float, gate: s
             return action
     elif gate != "none":  # every gate but these two bounds the residual by the base's own speed
         scale = scale * speed
-    motion = action[:-1] + scale * np.asarray(residual, dtype=np.float32)
+    residual = np.array(residual, dtype=np.float32)
+    if not turn:
+        residual[-1] = 0.0
+    motion = action[:-1] + scale * residual
     action[:-1] = np.clip(motion, -1.0, 1.0)
     return action
 
@@ -128,9 +139,11 @@ class ResidualEnv(gym.Wrapper):
     :param scale: the residual's bound, a fraction of the action range, in (0, 2]
     :param gate: where the residual acts, one of :data:`GATES` (:func:`combine`)
     :param cost: reward lost per unit of squared change to the base's motion, >= 0
+    :param turn: whether the residual may turn the tool (:func:`combine`); if not, its last entry is ignored
     """
 
-    def __init__(self, env: gym.Env, base, scale: float = 0.5, gate: str = "none", cost: float = 0.0):
+    def __init__(self, env: gym.Env, base, scale: float = 0.5, gate: str = "none", cost: float = 0.0,
+                 turn: bool = True):
         super().__init__(env)
         if not (is_finite_number(cost) and cost >= 0.0):
             raise ValueError(f"the residual's cost must be a number >= 0, got {cost!r}")
@@ -138,6 +151,7 @@ class ResidualEnv(gym.Wrapper):
         self.scale = _check_scale(scale)
         self.gate = _check_gate(gate)
         self.cost = float(cost)
+        self.turn = _check_flag(turn)
         n_motion = env.action_space.shape[0] - 1
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(n_motion,), dtype=np.float32)
         self._obs = None
@@ -152,7 +166,7 @@ class ResidualEnv(gym.Wrapper):
             raise ValueError(f"the residual must be {self.action_space.shape[0]} finite numbers in [-1, 1], "
                              f"got {residual!r}")
         base_action, _ = self.base.predict(self._obs, deterministic=True)
-        action = combine(base_action, np.clip(residual, -1.0, 1.0), self.scale, self.gate, self._obs)
+        action = combine(base_action, np.clip(residual, -1.0, 1.0), self.scale, self.gate, self._obs, self.turn)
         self._obs, reward, terminated, truncated, info = self.env.step(action)
         info = {**info, "base_action": base_action, "action": action}
         if self.cost:
@@ -167,16 +181,17 @@ class ResidualPolicy:
     :param residual: the trained residual (an SB3 model of :class:`ResidualEnv`'s spaces)
     :param scale: the scale it was trained with
     :param gate: the gate it was trained with
+    :param turn: whether the residual turns the tool (as trained)
     """
 
-    def __init__(self, base, residual, scale: float, gate: str = "none"):
+    def __init__(self, base, residual, scale: float, gate: str = "none", turn: bool = True):
         self.base, self.residual, self.scale = lean(base), lean(residual), _check_scale(scale)
-        self.gate = _check_gate(gate)
+        self.gate, self.turn = _check_gate(gate), _check_flag(turn)
 
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
         base_action, _ = self.base.predict(observation, deterministic=True)
         correction, _ = self.residual.predict(observation, deterministic=deterministic)
-        return combine(base_action, correction, self.scale, self.gate, observation), state
+        return combine(base_action, correction, self.scale, self.gate, observation, self.turn), state
 
 
 def zero_residual_actor(model, log_std: float = -1.0) -> None:
@@ -201,13 +216,14 @@ def zero_residual_actor(model, log_std: float = -1.0) -> None:
 
 @dataclass(frozen=True)
 class ResidualSettings:
-    """The YAML's ``residual: {base, scale, gate, cost, fail_penalty, block_episodes, hold_steps, log_std}``:
+    """The YAML's ``residual: {base, scale, gate, turn, cost, fail_penalty, block_episodes, hold_steps, log_std}``:
     train a residual on a frozen base instead of a policy of its own (``train.py``).
 
     :param base: the frozen base model's path (a relative one from the working directory, else from the
         checkout); the run keeps a copy, ``residual_base.zip``, which its saved models name
     :param scale: the residual's bound, a fraction of the action range, in (0, 2]
     :param gate: where it acts, one of :data:`GATES`
+    :param turn: whether it may turn the tool (:func:`combine`)
     :param cost: reward lost per squared change to the base's motion (:class:`ResidualEnv`), >= 0
     :param fail_penalty: reward lost by an episode that ends unplaced (:class:`agents.shaping.FailurePenalty`)
     :param block_episodes: each placed block ends the learner's episode (:class:`agents.block_episodes.BlockEpisodes`)
@@ -219,6 +235,7 @@ class ResidualSettings:
     base: str
     scale: float = 1.0
     gate: str = "speed_off_tower"
+    turn: bool = True
     cost: float = 0.0
     fail_penalty: float = 0.0
     block_episodes: bool = False
@@ -230,12 +247,12 @@ class ResidualSettings:
             raise ValueError(f"residual.base must be the path of the base model, got {self.base!r}")
         _check_scale(self.scale)
         _check_gate(self.gate)
+        _check_flag(self.turn, "residual.turn")
         for name, high in (("cost", 1e6), ("fail_penalty", 1e6)):
             value = getattr(self, name)
             if not (is_finite_number(value) and 0.0 <= value <= high):
                 raise ValueError(f"residual.{name} must be a number in [0, {high:g}], got {value!r}")
-        if not isinstance(self.block_episodes, bool):
-            raise ValueError(f"residual.block_episodes must be true or false, got {self.block_episodes!r}")
+        _check_flag(self.block_episodes, "residual.block_episodes")
         check_int_setting("residual", "hold_steps", self.hold_steps, 0, 10**9)
         if not (is_finite_number(self.log_std) and -10.0 <= self.log_std <= 2.0):
             raise ValueError(f"residual.log_std must be a number in [-10, 2], got {self.log_std!r}")
@@ -253,13 +270,15 @@ def residual_env(env: gym.Env, base, settings: ResidualSettings) -> ResidualEnv:
         env = FailurePenalty(env, settings.fail_penalty)
     if settings.block_episodes:
         env = BlockEpisodes(env)
-    return ResidualEnv(env, base, settings.scale, settings.gate, settings.cost)
+    return ResidualEnv(env, base, settings.scale, settings.gate, settings.cost, settings.turn)
 
 
-def save_residual(model, path: str | Path, base: str | Path, scale: float, gate: str = "none") -> Path:
+def save_residual(model, path: str | Path, base: str | Path, scale: float, gate: str = "none",
+                  turn: bool = True) -> Path:
     """Save a trained residual so that :func:`agents.policies.load_policy` (and so ``jenga-evaluate``) loads
     it as the combined policy: the model's file carries its base's path (relative to the residual's own
-    folder when the base lies there or below), its scale and its gate. Written atomically.
+    folder when the base lies there or below), its scale, its gate and whether it turns the tool. Written
+    atomically.
 
     :return: the written path
     """
@@ -269,7 +288,8 @@ def save_residual(model, path: str | Path, base: str | Path, scale: float, gate:
         base_ref = str(base.relative_to(path.parent.resolve()))
     except ValueError:
         base_ref = str(base)
-    model.residual_settings = {"base": base_ref, "scale": _check_scale(scale), "gate": _check_gate(gate)}
+    model.residual_settings = {"base": base_ref, "scale": _check_scale(scale), "gate": _check_gate(gate),
+                               "turn": _check_flag(turn)}
     path.parent.mkdir(parents=True, exist_ok=True)
     atomic_write(path, model.save)
     return path

@@ -491,7 +491,7 @@ class Experiment:
         wrapper = partial(_residual_training_env, base=str(copy), settings=residual)
 
         def acting(model):
-            return ResidualPolicy(base, model, residual.scale, residual.gate)
+            return ResidualPolicy(base, model, residual.scale, residual.gate, residual.turn)
 
         return wrapper, acting
 
@@ -507,7 +507,8 @@ class Experiment:
             from agents.residual import zero_residual_actor
 
             zero_residual_actor(model, residual.log_std)
-            model.residual_settings = {"base": RESIDUAL_BASE, "scale": residual.scale, "gate": residual.gate}
+            model.residual_settings = {"base": RESIDUAL_BASE, "scale": residual.scale, "gate": residual.gate,
+                                       "turn": residual.turn}
         return model
 
     def _resumed_model(self):

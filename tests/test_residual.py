@@ -19,6 +19,16 @@ def test_combine_adds_the_scaled_residual_to_the_motion_and_keeps_the_suction():
     assert combine(base, np.ones(4), 2.0)[-1] == 1.0 and combine(-base, np.ones(4), 2.0)[-1] == -1.0
 
 
+def test_without_turn_the_residual_leaves_the_tools_turn_to_the_base():
+    base = np.array([0.2, -0.2, 0.0, 0.5, 1.0], dtype=np.float32)
+    residual = np.array([0.4, 0.4, 0.4, -1.0])
+    np.testing.assert_allclose(combine(base, residual, 0.5, turn=False), [0.4, 0.0, 0.2, 0.5, 1.0])
+    np.testing.assert_allclose(combine(base, residual, 0.5), [0.4, 0.0, 0.2, 0.0, 1.0])
+    np.testing.assert_array_equal(residual, [0.4, 0.4, 0.4, -1.0])  # the caller's array is not changed
+    with pytest.raises(ValueError, match="the residual's turn must be true or false, got 'no'"):
+        ResidualPolicy(_Still(), _Still(), 0.5, turn="no")
+
+
 def test_the_gates_open_where_they_say():
     transit = np.array([1.0, 0.3, 0.0, 0.0, 1.0], dtype=np.float32)  # the base at its limit on x
     fine = np.array([0.2, 0.0, -0.1, 0.0, 1.0], dtype=np.float32)  # the base creeping to a slot
@@ -188,13 +198,14 @@ def test_a_saved_residual_loads_as_the_combined_policy(tmp_path):
     residual_env = ResidualEnv(gym.make("JengaTower-v0"), load_model(base_path), scale=0.5, gate="transit")
     model = SAC("MultiInputPolicy", residual_env, seed=0, device="cpu", buffer_size=1,
                 policy_kwargs=dict(net_arch=[8]))
-    path = save_residual(model, tmp_path / "residual", base_path, 0.5, "transit")
+    path = save_residual(model, tmp_path / "residual", base_path, 0.5, "transit", turn=False)
     policy = load_policy(str(path), env)
-    assert isinstance(policy, ResidualPolicy) and (policy.scale, policy.gate) == (0.5, "transit")
+    assert isinstance(policy, ResidualPolicy) and (policy.scale, policy.gate, policy.turn) == (0.5, "transit", False)
     obs, _ = env.reset(seed=3)
     base_action = load_model(base_path).predict(obs, deterministic=True)[0]
     correction = model.predict(obs, deterministic=True)[0]
-    np.testing.assert_array_equal(policy.predict(obs)[0], combine(base_action, correction, 0.5, "transit"))
+    np.testing.assert_array_equal(policy.predict(obs)[0], combine(base_action, correction, 0.5, "transit",
+                                                                  turn=False))
 
 
 def test_the_cost_charges_the_change_the_residual_made():

@@ -65,7 +65,8 @@ def test_an_unheld_residual_learns_and_resumes(tmp_path):
     run = _train(conf, log, 128)
     model = load_model(run / f"{ENV}.zip")
     assert float(model.policy.action_net.weight.detach().abs().sum()) > 0.0  # the residual moved off zero
-    assert model.residual_settings == {"base": "residual_base.zip", "scale": 1.0, "gate": "speed_off_tower"}
+    assert model.residual_settings == {"base": "residual_base.zip", "scale": 1.0, "gate": "speed_off_tower",
+                                       "turn": True}
     resumed = _train(conf, log, 256, "--resume", str(run))
     assert resumed == run and load_model(run / f"{ENV}.zip").num_timesteps == 256
     assert load_model(run / f"{ENV}.zip").residual_settings == model.residual_settings
@@ -76,6 +77,7 @@ def test_an_unheld_residual_learns_and_resumes(tmp_path):
     ({"scale": 3.0}, "scale must be in (0, 2]"),
     ({"speed": 1}, "residual has unknown keys ['speed']"),
     ({"hold_steps": -1}, "residual.hold_steps must be an int in [0, 1000000000], got -1"),
+    ({"turn": "yes"}, "residual.turn must be true or false, got 'yes'"),
 ])
 def test_bad_residual_settings_are_refused(entry, message, tmp_path, capsys):
     with pytest.raises(SystemExit) as exc:
