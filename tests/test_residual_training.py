@@ -65,7 +65,7 @@ def test_an_unheld_residual_learns_and_resumes(tmp_path):
     run = _train(conf, log, 128)
     model = load_model(run / f"{ENV}.zip")
     assert float(model.policy.action_net.weight.detach().abs().sum()) > 0.0  # the residual moved off zero
-    assert model.residual_settings == {"base": "residual_base.zip", "scale": 1.0, "gate": "speed_off_tower",
+    assert model.residual_settings == {"base": "residual_base.zip", "scale": 1.0, "gate": "speed_away_from_tower",
                                        "turn": True}
     resumed = _train(conf, log, 256, "--resume", str(run))
     assert resumed == run and load_model(run / f"{ENV}.zip").num_timesteps == 256

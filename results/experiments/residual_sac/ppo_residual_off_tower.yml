@@ -1,13 +1,13 @@
-# An experiment of results/experiments/residual_sac (sixth round): hyperparams/ppo_residual.yml with the
-# residual closed whenever the cup is over the tower (gate speed_away_from_tower), so every placement and
-# every departure from the tower is the clone's own, from step 0 of training.
+# hyperparams/ppo_residual.yml as it was before the sixth round of results/experiments/residual_sac: the
+# residual closed only while the empty cup leaves the tower (gate speed_off_tower). results/sweeps/ppo_residual
+# was run with it (150 k steps: -n 150000).
 JengaTower-v0:
   n_timesteps: 300000
   n_envs: 1
   env_kwargs: {action_mode: cartesian, blocks_per_episode: 1, start_layers: random, reward_type: sparse}
   eval_episodes: 0
   chain_eval: {episodes: 18, env_kwargs: {blocks_per_episode: 3}}
-  residual: {base: models/bc_sac_JengaTower-v0.zip, scale: 1.0, gate: speed_away_from_tower, fail_penalty: 200,
+  residual: {base: models/bc_sac_JengaTower-v0.zip, scale: 1.0, gate: speed_off_tower, fail_penalty: 200,
              block_episodes: false, hold_steps: 20480, log_std: -1.0}
   policy: MultiInputPolicy
   n_steps: 2048

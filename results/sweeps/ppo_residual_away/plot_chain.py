@@ -1,0 +1,58 @@
+"""The PPO residuals' chained evaluation along training, per seed: blocks placed in the 18 whole layers, and
+the steps per block in the layers completed. Both gates side by side (`../ppo_residual`, `speed_off_tower`
+for 150 k steps; this folder, `speed_away_from_tower` for 300 k).
+
+Run from the checkout: ``python results/sweeps/ppo_residual_away/plot_chain.py``.
+"""
+
+from pathlib import Path
+
+import numpy as np
+from matplotlib.figure import Figure
+
+HERE = Path(__file__).resolve().parent
+SWEEPS = {"gate speed_off_tower (ppo_residual)": HERE.parent / "ppo_residual",
+          "gate speed_away_from_tower (ppo_residual_away)": HERE}
+
+
+def chain_curve(run: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(timesteps, share of blocks placed, steps per block in the complete episodes) of a run."""
+    with np.load(run / "evaluations_chain.npz") as data:
+        steps, complete, blocks, episode_steps = (data[k] for k in ("timesteps", "successes", "blocks",
+                                                                     "episode_steps"))
+    done = complete > 0.5
+    blocks_per_episode = blocks.shape[1] // complete.shape[1]
+    pace = (episode_steps * done).sum(axis=1) / np.maximum(blocks_per_episode * done.sum(axis=1), 1)
+    return steps, blocks.mean(axis=1), pace
+
+
+def main() -> None:
+    fig = Figure(figsize=(11, 4.2))
+    placed_ax, pace_ax = fig.subplots(1, 2)
+    for k, (label, folder) in enumerate(SWEEPS.items()):
+        for run in sorted((folder / "ppo").glob("JengaTower-v0_*")):
+            steps, placed, pace = chain_curve(run)
+            seed = int(run.name.rsplit("_", 1)[1]) - 1
+            style = dict(color=f"C{k}", marker="o", ms=3, lw=1.2, alpha=0.8,
+                         label=label if seed == 0 else None, ls=("-", "--", ":")[seed])
+            placed_ax.plot(steps, placed, **style)
+            pace_ax.plot(steps, pace, **style)
+    placed_ax.axhline(0.9, color="grey", lw=0.8, ls="--")
+    placed_ax.text(0, 0.905, "10 points below the clone", fontsize=7, color="grey")
+    placed_ax.set(xlabel="training steps", ylabel="blocks placed in 18 whole layers", ylim=(0.5, 1.02),
+                  title="chained evaluation: placements (seeds 0, 1, 2: -, --, :)")
+    pace_ax.axhline(110.9, color="k", lw=0.8, ls="--")
+    pace_ax.text(0, 111.4, "the expert, whole builds (110.9)", fontsize=7)
+    pace_ax.axhline(83.2, color="C3", lw=0.8, ls="--")
+    pace_ax.text(0, 83.7, "aim: 25% fewer (83)", fontsize=7, color="C3")
+    pace_ax.set(xlabel="training steps", ylabel="steps per block, complete layers", ylim=(80, 115),
+                title="chained evaluation: pace")
+    placed_ax.legend(fontsize=7, loc="lower left")
+    for ax in (placed_ax, pace_ax):
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(HERE / "chain_curves.png", dpi=100)
+
+
+if __name__ == "__main__":
+    main()
