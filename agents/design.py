@@ -226,8 +226,8 @@ def assess(design: Design, builds: int = 2, seed: int = 0, ray_address: str | No
     ok, line = verdict(reach, loads, done, carry_rise(design.layout))
     pace = {}
     if all(r.reachable for r in reach):
-        pace = {str(mode): pace_limit(design.arm, design.layout, design.feeder, mode).as_dict()
-                for mode in ("cartesian", "joint", None)}
+        pace = {name: pace_limit(design.arm, design.layout, design.feeder, mode).as_dict()
+                for name, mode in (("cartesian", "cartesian"), ("joint", "joint"), ("servos", None))}
     return {"design": _design_dict(design), "builds_tower": ok, "verdict": line,
             "reach": [r.as_dict() for r in reach], "load": [load.as_dict() for load in loads], "builds": done,
             "pace_limit": pace, "wall_seconds": time.perf_counter() - start}
@@ -308,7 +308,7 @@ def reach_markdown(result: dict) -> str:
             lines.append(f"| {r['name']} | **no** | - | - | - | - | - | - |")
     pace = result.get("pace_limit")
     if pace:
-        c, j, servo = pace["cartesian"], pace["joint"], pace["None"]
+        c, j, servo = pace["cartesian"], pace["joint"], pace["servos"]
         lines += ["", f"No build can be faster than {c['steps_per_block']:.1f} control steps per block in cartesian "
                   f"mode ({c['seconds_per_block']:.2f} s), {j['steps_per_block']:.1f} in joint mode "
                   f"({j['seconds_per_block']:.2f} s), {servo['steps_per_block']:.1f} on the servos' limits alone "

@@ -50,7 +50,7 @@ OVER_TOWER = ExpertSettings.tower_radius  # m: an empty cup this close (x-y) to 
 AT_REST = 1e-3  # rad/s and rad: joints slower than this and this close to their goal are at rest
 
 
-def _check_flag(value: bool, name: str = "the residual's turn") -> bool:
+def _check_flag(value: bool, name: str) -> bool:
     if not isinstance(value, bool):
         raise ValueError(f"{name} must be true or false, got {value!r}")
     return value
@@ -83,6 +83,14 @@ def _at_rest(observation) -> bool:
     return still and float(np.max(np.abs(obs_field(o, "joint_goal") - obs_field(o, "joint_angles")))) < AT_REST
 
 
+# The gates that read the observation, and where each is closed.
+_CLOSED_WHERE = {
+    "speed_off_tower": _leaving_the_tower,
+    "speed_off_tower_moving": lambda observation: _leaving_the_tower(observation) or _at_rest(observation),
+    "speed_away_from_tower": _over_the_tower,
+}
+
+
 def combine(base_action: np.ndarray, residual: np.ndarray, scale: float, gate: str = "none",
             observation=None, turn: bool = True) -> np.ndarray:
     """The executed action: the base's motion plus ``scale`` times the residual, clipped to [-1, 1];
@@ -105,13 +113,11 @@ def combine(base_action: np.ndarray, residual: np.ndarray, scale: float, gate: s
     or its vector)."""
     action = np.array(base_action, dtype=np.float32, copy=True)
     speed = float(np.max(np.abs(action[:-1])))
-    if gate in ("speed_off_tower", "speed_off_tower_moving", "speed_away_from_tower"):
+    closed = _CLOSED_WHERE.get(gate)
+    if closed is not None:
         if observation is None:
             raise ValueError(f"the {gate!r} gate reads the observation: pass observation=")
-        if gate == "speed_away_from_tower":
-            if _over_the_tower(observation):
-                return action
-        elif _leaving_the_tower(observation) or (gate == "speed_off_tower_moving" and _at_rest(observation)):
+        if closed(observation):
             return action
     if gate == "transit":
         if speed < TRANSIT:
@@ -151,7 +157,7 @@ class ResidualEnv(gym.Wrapper):
         self.scale = _check_scale(scale)
         self.gate = _check_gate(gate)
         self.cost = float(cost)
-        self.turn = _check_flag(turn)
+        self.turn = _check_flag(turn, "the residual's turn")
         n_motion = env.action_space.shape[0] - 1
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(n_motion,), dtype=np.float32)
         self._obs = None
@@ -186,7 +192,7 @@ class ResidualPolicy:
 
     def __init__(self, base, residual, scale: float, gate: str = "none", turn: bool = True):
         self.base, self.residual, self.scale = lean(base), lean(residual), _check_scale(scale)
-        self.gate, self.turn = _check_gate(gate), _check_flag(turn)
+        self.gate, self.turn = _check_gate(gate), _check_flag(turn, "the residual's turn")
 
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
         base_action, _ = self.base.predict(observation, deterministic=True)
@@ -289,7 +295,7 @@ def save_residual(model, path: str | Path, base: str | Path, scale: float, gate:
     except ValueError:
         base_ref = str(base)
     model.residual_settings = {"base": base_ref, "scale": _check_scale(scale), "gate": _check_gate(gate),
-                               "turn": _check_flag(turn)}
+                               "turn": _check_flag(turn, "the residual's turn")}
     path.parent.mkdir(parents=True, exist_ok=True)
     atomic_write(path, model.save)
     return path
