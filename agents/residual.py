@@ -32,6 +32,7 @@ from agents.io import atomic_write
 from agents.scripted import ExpertSettings
 from agents.shaping import FailurePenalty
 from jenga_gym.envs.observation import obs_field
+from jenga_gym.tower import BlockSpec
 from jenga_gym.validation import is_finite_number
 
 __all__ = ["GATES", "ResidualEnv", "ResidualPolicy", "ResidualSettings", "combine", "residual_base",
@@ -44,9 +45,13 @@ def _check_scale(scale: float) -> float:
     return float(scale)
 
 
-GATES = ("none", "speed", "transit", "speed_off_tower", "speed_off_tower_moving", "speed_away_from_tower")
+GATES = ("none", "speed", "transit", "speed_off_tower", "speed_off_tower_moving", "speed_away_from_tower",
+         "speed_clear_of_tower", "speed_above_tower")
 TRANSIT = 0.95  # the "transit" gate opens while the base drives a motion axis at this much of its limit, or more
 OVER_TOWER = ExpertSettings.tower_radius  # m: an empty cup this close (x-y) to the slot is leaving the tower
+# m above the slot's centre: a cup this high is clear of the tower's top, the expert's own test
+# (ExpertSettings: the carry height, the held block's bottom carry_clearance over the layer, less tower_clear_margin)
+CLEAR_OF_TOWER = 1.5 * BlockSpec().height + ExpertSettings.carry_clearance - ExpertSettings.tower_clear_margin
 AT_REST = 1e-3  # rad/s and rad: joints slower than this and this close to their goal are at rest
 
 
@@ -62,23 +67,41 @@ def _check_gate(gate: str) -> str:
     return gate
 
 
+def _vector(observation) -> np.ndarray:
+    """The observation vector of one of the env's observations (a dict, or the vector itself)."""
+    return np.asarray(observation["observation"] if isinstance(observation, dict) else observation)
+
+
 def _over_the_tower(observation) -> bool:
     """Whether the cup is over the tower (within :data:`OVER_TOWER` of the slot, x-y)."""
-    o = np.asarray(observation["observation"] if isinstance(observation, dict) else observation)
+    o = _vector(observation)
     off = obs_field(o, "tool_position")[:2] - obs_field(o, "slot_position")[:2]
     return float(np.hypot(*off)) < OVER_TOWER
 
 
+def _below_the_tower_top(observation) -> bool:
+    """Whether the cup is over the tower and lower than :data:`CLEAR_OF_TOWER` above the slot: setting a
+    block down, letting go, or rising off the top layer."""
+    o = _vector(observation)
+    low = obs_field(o, "tool_position")[2] - obs_field(o, "slot_position")[2] < CLEAR_OF_TOWER
+    return low and _over_the_tower(o)
+
+
+def _holding(observation) -> bool:
+    """Whether the cup holds a block."""
+    o = _vector(observation)
+    return obs_field(o, "suction_on_held")[1] > 0.5
+
+
 def _leaving_the_tower(observation) -> bool:
     """Whether the cup is empty and over the tower: just after a release, on the way off the top layer."""
-    o = np.asarray(observation["observation"] if isinstance(observation, dict) else observation)
-    return obs_field(o, "suction_on_held")[1] <= 0.5 and _over_the_tower(o)
+    return not _holding(observation) and _over_the_tower(observation)
 
 
 def _at_rest(observation) -> bool:
     """Whether the arm stands still at its joint goal: at the start, or where the commanded motion is one
     the arm cannot make (an unreachable target leaves the goal where it was)."""
-    o = np.asarray(observation["observation"] if isinstance(observation, dict) else observation)
+    o = _vector(observation)
     still = float(np.max(np.abs(obs_field(o, "joint_velocities")))) < AT_REST
     return still and float(np.max(np.abs(obs_field(o, "joint_goal") - obs_field(o, "joint_angles")))) < AT_REST
 
@@ -88,6 +111,9 @@ _CLOSED_WHERE = {
     "speed_off_tower": _leaving_the_tower,
     "speed_off_tower_moving": lambda observation: _leaving_the_tower(observation) or _at_rest(observation),
     "speed_away_from_tower": _over_the_tower,
+    "speed_clear_of_tower": lambda observation: _over_the_tower(observation) and (
+        _holding(observation) or _below_the_tower_top(observation)),
+    "speed_above_tower": _below_the_tower_top,
 }
 
 
@@ -109,8 +135,12 @@ def combine(base_action: np.ndarray, residual: np.ndarray, scale: float, gate: s
     make (near the top of the reach the cartesian controller then keeps its goal, and a deterministic
     policy sees the same observation for ever); ``"speed_away_from_tower"``: as ``"speed"``, and closed
     whenever the cup is over the tower, carrying a block or not, so every placement and every departure from
-    the tower is the base's alone. The last three read ``observation`` (one observation of the env's, a dict
-    or its vector)."""
+    the tower is the base's alone; ``"speed_clear_of_tower"``: as ``"speed_away_from_tower"``, but open to an
+    empty cup risen clear of the tower's top (:data:`CLEAR_OF_TOWER`), so the way from the tower to the
+    next block is the residual's too; ``"speed_above_tower"``: as ``"speed"``, and closed while the cup is
+    over the tower and below its clearance, carrying a block or not, so the carry over the slot is the
+    residual's too, and every descent, release and rise off the top is the base's. The last five read
+    ``observation`` (one observation of the env's, a dict or its vector)."""
     action = np.array(base_action, dtype=np.float32, copy=True)
     speed = float(np.max(np.abs(action[:-1])))
     closed = _CLOSED_WHERE.get(gate)

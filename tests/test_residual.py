@@ -8,7 +8,8 @@ import pytest
 
 import jenga_gym  # noqa: F401
 from agents.residual import ResidualEnv, ResidualPolicy, combine, save_residual
-from agents.scripted import ScriptedExpert
+from agents.scripted import ExpertSettings, ScriptedExpert
+from jenga_gym.tower import BlockSpec
 
 
 def test_combine_adds_the_scaled_residual_to_the_motion_and_keeps_the_suction():
@@ -38,7 +39,8 @@ def test_the_gates_open_where_they_say():
     np.testing.assert_allclose(combine(fine, residual, 1.0, "speed"), [0.2, 0.1, 0.0, 0.0, 1.0], atol=1e-7)
     np.testing.assert_allclose(combine(fine, residual, 1.0, "none"), [0.2, 0.5, 0.4, 0.0, 1.0], atol=1e-7)
     with pytest.raises(ValueError, match=r"gate must be one of \['none', 'speed', 'transit', 'speed_off_tower', "
-                                         r"'speed_off_tower_moving', 'speed_away_from_tower'\], got 'fast'"):
+                                         r"'speed_off_tower_moving', 'speed_away_from_tower', 'speed_clear_of_tower', "
+                                         r"'speed_above_tower'\], got 'fast'"):
         ResidualEnv(gym.make("JengaTower-v0"), _Still(), gate="fast")
 
 
@@ -77,6 +79,35 @@ def test_the_away_from_tower_gate_closes_over_the_tower_with_or_without_a_block(
                                    combine(base, residual, 1.0, "speed"))
     with pytest.raises(ValueError, match="reads the observation"):
         combine(base, residual, 1.0, "speed_away_from_tower")
+
+
+@pytest.mark.parametrize("gate, open_where", [
+    ("speed_clear_of_tower", {"empty, risen clear"}),
+    ("speed_above_tower", {"empty, risen clear", "carrying, at the carry height"}),
+])
+def test_the_tower_top_gates_open_over_the_tower_only_clear_of_its_top(gate, open_where):
+    """Over the tower, the descent, the release and the rise off the top layer are always the base's; the
+    way off the tower, and the carry in, open with the gate's name."""
+    obs, _ = gym.make("JengaTower-v0", blocks_per_episode=1, start_layers=4).reset(seed=3)
+    o = obs["observation"].copy()
+    slot, tool, held = (slice(*_field(n)) for n in ("slot_position", "tool_position", "suction_on_held"))
+    base = np.array([1.0, 0.0, 0.2, 0.0, 1.0], dtype=np.float32)
+    residual = np.array([0.0, 0.5, 0.0, 0.0])
+    h = BlockSpec().height
+    carry = 1.5 * h + ExpertSettings.carry_clearance  # the expert's tool height over the slot while carrying
+    cases = {"empty, on the top layer": ([0.0, 0.0], 0.5 * h), "carrying, setting down": ([1.0, 1.0], h),
+             "empty, risen clear": ([0.0, 0.0], carry), "carrying, at the carry height": ([1.0, 1.0], carry)}
+    for name, (holding, height) in cases.items():
+        o[held] = holding
+        o[tool] = o[slot] + np.array([0.05, 0.0, height])
+        opened = name in open_where
+        expected = combine(base, residual, 1.0, "speed") if opened else base
+        np.testing.assert_allclose(combine(base, residual, 1.0, gate, o), expected, err_msg=name)
+        assert opened == (not np.array_equal(expected, base))
+        o[tool] = o[slot] + np.array([0.10, 0.0, height])  # beyond the tower's radius: the speed gate's bound
+        np.testing.assert_allclose(combine(base, residual, 1.0, gate, o), combine(base, residual, 1.0, "speed"))
+    with pytest.raises(ValueError, match="reads the observation"):
+        combine(base, residual, 1.0, gate)
 
 
 def test_the_moving_gate_closes_while_the_arm_stands_at_its_goal():
