@@ -14,9 +14,10 @@ JengaTower-v0:
   policy_kwargs: {net_arch: [256, 256]}
 
 # The task ladder's PPO baseline on the dense reward of JengaPlace: on-policy, cheap per step (no
-# gradient step per env step), so its 30-minute budget is more steps than the off-policy runs'.
+# gradient step per env step), so its 30-minute budget is more steps than the off-policy runs': 180 000
+# steps, at the 100 steps per second measured here with the periodic evaluation (two runs at once).
 JengaPlaceDense-v0:
-  n_timesteps: 300000
+  n_timesteps: 180000
   n_envs: 2
   policy: MultiInputPolicy
   n_steps: 1024

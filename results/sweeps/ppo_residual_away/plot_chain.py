@@ -1,6 +1,7 @@
 """The PPO residuals' chained evaluation along training, per seed: blocks placed in the 18 whole layers, and
-the steps per block in the layers completed. Both gates side by side (`../ppo_residual`, `speed_off_tower`
-for 150 k steps; this folder, `speed_away_from_tower` for 300 k).
+the steps per block in the layers completed. The gates side by side: `../ppo_residual` (`speed_off_tower`,
+150 k steps), this folder (`speed_away_from_tower`, 300 k), and one seed each of `speed_clear_of_tower` and
+`speed_above_tower` (300 k, `../../experiments/residual_sac/gate_*_seed0`).
 
 Run from the checkout: ``python results/sweeps/ppo_residual_away/plot_chain.py``.
 """
@@ -8,11 +9,15 @@ Run from the checkout: ``python results/sweeps/ppo_residual_away/plot_chain.py``
 from pathlib import Path
 
 import numpy as np
+import yaml
 from matplotlib.figure import Figure
 
 HERE = Path(__file__).resolve().parent
-SWEEPS = {"gate speed_off_tower (ppo_residual)": HERE.parent / "ppo_residual",
-          "gate speed_away_from_tower (ppo_residual_away)": HERE}
+EXPERIMENTS = HERE.parents[1] / "experiments" / "residual_sac"
+RUNS = {"gate speed_off_tower (ppo_residual)": sorted((HERE.parent / "ppo_residual" / "ppo").glob("JengaTower-v0_*")),
+        "gate speed_away_from_tower (ppo_residual_away)": sorted((HERE / "ppo").glob("JengaTower-v0_*")),
+        "gate speed_clear_of_tower (one seed)": [EXPERIMENTS / "gate_clear_seed0"],
+        "gate speed_above_tower (one seed)": [EXPERIMENTS / "gate_above_seed0"]}
 
 
 def chain_curve(run: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -29,10 +34,10 @@ def chain_curve(run: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 def main() -> None:
     fig = Figure(figsize=(11, 4.2))
     placed_ax, pace_ax = fig.subplots(1, 2)
-    for k, (label, folder) in enumerate(SWEEPS.items()):
-        for run in sorted((folder / "ppo").glob("JengaTower-v0_*")):
+    for k, (label, runs) in enumerate(RUNS.items()):
+        for run in runs:
             steps, placed, pace = chain_curve(run)
-            seed = int(run.name.rsplit("_", 1)[1]) - 1
+            seed = yaml.safe_load((run / "config.yml").read_text())["seed"]
             style = dict(color=f"C{k}", marker="o", ms=3, lw=1.2, alpha=0.8,
                          label=label if seed == 0 else None, ls=("-", "--", ":")[seed])
             placed_ax.plot(steps, placed, **style)
