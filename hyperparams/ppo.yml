@@ -15,8 +15,10 @@ JengaTower-v0:
 
 # The task ladder's PPO baseline on the dense reward of JengaPlace: on-policy, cheap per step (no
 # gradient step per env step), so its 30-minute budget is more steps than the off-policy runs': 180 000
-# steps, at the 100 steps per second measured here with the periodic evaluation (two runs at once).
-JengaPlaceDense-v0:
+# steps, at the 100 steps per second measured here with the periodic evaluation (two runs at once). On
+# JengaPlaceDense-v0, where a collapse only ended the episode, the same entry learned to knock the tower
+# over within 10 steps (results/sweeps/ppo_place_dense); v1 makes a failure cost every step left.
+JengaPlaceDense-v1:
   n_timesteps: 180000
   n_envs: 2
   policy: MultiInputPolicy

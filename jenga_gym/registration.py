@@ -1,7 +1,8 @@
 """The task ladder: every Gymnasium id of the package, generated in one loop.
 
 Four tasks of growing length, each with a ``Joints`` variant (joint-delta actions instead of cartesian)
-and a ``Dense`` one (the dense reward instead of the sparse), as ``Jenga{Task}{Joints}{Dense}-v0``:
+and a ``Dense`` one (the dense reward instead of the sparse), as ``Jenga{Task}{Joints}-v0`` and
+``Jenga{Task}{Joints}Dense-v1``:
 
 ================  ====================================================================  ======
 task              an episode                                                            blocks
@@ -14,12 +15,16 @@ task              an episode                                                    
 
 ``JengaTower-v0``, the id of the shipped models, is ``JengaPickAndPlace-v0`` by another name: the
 environment with all its defaults. Every id takes the environment's keyword arguments over its own
-(``gymnasium.make("JengaLayer-v0", start_layers=0)``). A changed default of an id gets a new version.
+(``gymnasium.make("JengaLayer-v0", start_layers=0)``). A changed default of an id gets a new version: the
+``Dense`` ids are at ``v1``, whose failures cost ``dense_failure_penalty=1`` per step left (on ``v0``, where
+a collapse only ended the episode, PPO learned to knock the tower over). The ``v0`` ``Dense`` ids are still
+registered, as they were (:data:`LEGACY_ENV_IDS`).
 """
 
 from __future__ import annotations
 
-__all__ = ["ENV_ID", "TASKS", "CONTROLS", "REWARDS", "ENV_IDS", "env_kwargs_of", "register_envs"]
+__all__ = ["ENV_ID", "TASKS", "CONTROLS", "REWARDS", "ENV_IDS", "LEGACY_ENV_IDS", "env_kwargs_of",
+           "register_envs"]
 
 ENV_ID = "JengaTower-v0"  # the environment with every default (the shipped models' id)
 _ENTRY_POINT = "jenga_gym.envs.jenga_tower:JengaTowerEnv"
@@ -32,31 +37,42 @@ TASKS: dict[str, dict] = {
     "Build": {"blocks_per_episode": 54, "start_layers": 0, "start_held": 0.0},
 }
 CONTROLS: dict[str, dict] = {"": {"action_mode": "cartesian"}, "Joints": {"action_mode": "joint"}}
-REWARDS: dict[str, dict] = {"": {"reward_type": "sparse"}, "Dense": {"reward_type": "dense"}}
+#: Each reward's name in the ids, its version and its environment arguments.
+REWARDS: dict[str, tuple[int, dict]] = {"": (0, {"reward_type": "sparse"}),
+                                        "Dense": (1, {"reward_type": "dense", "dense_failure_penalty": 1.0})}
+_DENSE_V0 = {"reward_type": "dense"}  # the Dense ids' first version: a failure only ends the episode
 
 _LADDER: dict[str, dict] = {
-    f"Jenga{task}{control}{reward}-v0": {**task_kwargs, **control_kwargs, **reward_kwargs}
+    f"Jenga{task}{control}{reward}-v{version}": {**task_kwargs, **control_kwargs, **reward_kwargs}
     for task, task_kwargs in TASKS.items()
     for control, control_kwargs in CONTROLS.items()
-    for reward, reward_kwargs in REWARDS.items()
+    for reward, (version, reward_kwargs) in REWARDS.items()
+}
+_LEGACY: dict[str, dict] = {
+    f"Jenga{task}{control}Dense-v0": {**task_kwargs, **control_kwargs, **_DENSE_V0}
+    for task, task_kwargs in TASKS.items()
+    for control, control_kwargs in CONTROLS.items()
 }
 _IDS: dict[str, dict] = {ENV_ID: {}, **_LADDER}
-#: Every registered id: ``JengaTower-v0`` first, then the ladder, task by task.
+#: Every current id: ``JengaTower-v0`` first, then the ladder, task by task.
 ENV_IDS: tuple[str, ...] = tuple(_IDS)
+#: The ``Dense`` ids' first version, registered as they were for the results made with them.
+LEGACY_ENV_IDS: tuple[str, ...] = tuple(_LEGACY)
 
 
 def env_kwargs_of(env_id: str) -> dict:
     """The environment arguments an id of :data:`ENV_IDS` sets (``{}`` for ``JengaTower-v0``: every default)."""
-    if env_id not in _IDS:
+    ids = {**_IDS, **_LEGACY}
+    if env_id not in ids:
         raise ValueError(f"{env_id!r} is not an id of jenga_gym; the ids are {', '.join(ENV_IDS)}")
-    return dict(_IDS[env_id])
+    return dict(ids[env_id])
 
 
 def register_envs() -> None:
     """Register every id of :data:`ENV_IDS` with Gymnasium (a second call does nothing)."""
     import gymnasium  # here: `import jenga_gym.kinematics` alone stays free of Gymnasium
 
-    for env_id, kwargs in _IDS.items():
+    for env_id, kwargs in {**_IDS, **_LEGACY}.items():
         if env_id not in gymnasium.registry:
             # No fixed TimeLimit: the environment truncates itself after steps_per_block (200 by
             # default) steps per block, so the limit scales with blocks_per_episode.

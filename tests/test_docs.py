@@ -25,4 +25,4 @@ def test_the_site_builds_without_a_warning(tmp_path):
     environment = (tmp_path / "environment.html").read_text()
     # The env reference is generated from the class docstring: its tables are there.
     assert "observation field" in environment and "joint_angles" in environment and "<table" in environment
-    assert "JengaLayerJointsDense-v0" in (tmp_path / "ladder.html").read_text()
+    assert "JengaLayerJointsDense-v1" in (tmp_path / "ladder.html").read_text()

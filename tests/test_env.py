@@ -30,9 +30,9 @@ INFO_KEYS = {
     "is_success", "blocks_placed", "blocks_to_place", "slot", "placement_errors", "block_xy_error",
     "block_z_error", "block_yaw_error", "block_settled", "block_held", "reach_distance", "disturbance",
     "tower_drift", "collapsed", "tower_stood", "completes_tower", "start_layers", "sim_time",
-    "reward_distance", "reward_yaw", "reward_reach", "reward_placed",
+    "reward_distance", "reward_yaw", "reward_reach", "reward_placed", "reward_failure", "failure_steps_left",
 }
-REWARD_TERMS = ("reward_distance", "reward_yaw", "reward_reach", "reward_placed")
+REWARD_TERMS = ("reward_distance", "reward_yaw", "reward_reach", "reward_placed", "reward_failure")
 
 
 # --------------------------------------------------------------------------- helpers
@@ -394,6 +394,7 @@ def test_bool_steps_per_block_rejected():
         ({"dense_yaw_weight": -0.01}, r"dense_yaw_weight must be a number in \[0, 100\]"),
         ({"dense_yaw_weight": True}, r"dense_yaw_weight must be a number in \[0, 100\]"),
         ({"dense_yaw_weight": "0.1"}, r"dense_yaw_weight must be a number in \[0, 100\]"),
+        ({"dense_failure_penalty": float("nan")}, r"dense_failure_penalty must be a number in \[0, 100\]"),
         ({"dense_reach_weight": float("nan")}, r"dense_reach_weight must be a number in \[0, 100\]"),
         ({"dense_reach_weight": 101}, r"dense_reach_weight must be a number in \[0, 100\]"),
         ({"feeder": "left"}, r"feeder must be None, a FeederConfig or a dict of its fields"),
@@ -1024,13 +1025,7 @@ def test_a_tower_left_disturbed_ends_the_episode_only_when_asked(limit):
     env = JengaTowerEnv(start_layers=2, end_when_disturbed=limit)
     obs, info = env.reset(seed=3)
     assert info["disturbed"] is False
-    scene = env.scene
-    c = scene.world.client
-    top = 5  # the middle block of layer 1 (0-based), under nothing
-    position, quaternion = p.getBasePositionAndOrientation(scene.blocks.bodies[top], physicsClientId=c)
-    axis = np.array(p.getMatrixFromQuaternion(quaternion)).reshape(3, 3)[:, 0]  # its long axis
-    p.resetBasePositionAndOrientation(scene.blocks.bodies[top], np.asarray(position) + 0.008 * axis, quaternion,
-                                      physicsClientId=c)
+    _knock_top_block(env)
     hold = np.zeros(env.action_space.shape, dtype=np.float32)
     hold[-1] = -1.0
     steps = 0
@@ -1045,6 +1040,37 @@ def test_a_tower_left_disturbed_ends_the_episode_only_when_asked(limit):
         assert not info["collapsed"]
     else:
         assert not terminated and not truncated and info["disturbed"] is False
+    env.close()
+
+
+def _knock_top_block(env: JengaTowerEnv) -> None:
+    """Push the middle block of layer 1 (under nothing) 8 mm along its long axis: the tower is disturbed."""
+    c = env.scene.world.client
+    body = env.scene.blocks.bodies[5]
+    position, quaternion = p.getBasePositionAndOrientation(body, physicsClientId=c)
+    axis = np.array(p.getMatrixFromQuaternion(quaternion)).reshape(3, 3)[:, 0]
+    p.resetBasePositionAndOrientation(body, np.asarray(position) + 0.008 * axis, quaternion, physicsClientId=c)
+
+
+@pytest.mark.parametrize("penalty", [0.0, 1.0])
+def test_a_failed_episode_costs_the_dense_reward_every_step_left(penalty):
+    """With a failure penalty, ending the episode in a failure is never a way out of the dense reward's costs:
+    the last step loses the penalty for every step left to the time limit (and compute_reward agrees)."""
+    env = JengaTowerEnv(start_layers=2, end_when_disturbed=3, reward_type="dense", dense_failure_penalty=penalty)
+    obs, info = env.reset(seed=3)
+    assert info["failure_steps_left"] == 0 and info["reward_failure"] == 0.0
+    _knock_top_block(env)
+    hold = np.zeros(env.action_space.shape, dtype=np.float32)
+    hold[-1] = -1.0
+    rewards = []
+    for _ in range(3):
+        obs, reward, terminated, _, info = env.step(hold)
+        rewards.append(reward)
+    assert terminated and info["disturbed"] and info["failure_steps_left"] == env.max_episode_steps - 3
+    assert info["reward_failure"] == pytest.approx(-penalty * (env.max_episode_steps - 3))
+    assert sum(info[k] for k in REWARD_TERMS) == pytest.approx(rewards[-1], abs=1e-12)
+    assert env.compute_reward(obs["achieved_goal"], obs["desired_goal"], info) == rewards[-1]
+    assert rewards[-1] < -190 * penalty  # the step before: a few centimetres' worth
     env.close()
 
 

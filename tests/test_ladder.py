@@ -13,7 +13,7 @@ import jenga_gym
 from agents.rollout import episode_options, run_episode
 from agents.scripted import ScriptedExpert
 from jenga_gym import ENV_IDS
-from jenga_gym.registration import TASKS, env_kwargs_of
+from jenga_gym.registration import LEGACY_ENV_IDS, TASKS, env_kwargs_of
 
 # Episodes of the expert per task: >= 95% of them must succeed (all, at these counts; the 200-episode
 # figures are in results/single_block_*). A layer is three blocks in a row. The whole build is one episode
@@ -26,22 +26,27 @@ LADDER = [env_id for env_id in ENV_IDS if env_id != jenga_gym.ENV_ID]
 
 
 def _task(env_id: str) -> str:
-    name = env_id.removeprefix("Jenga").removesuffix("-v0").removesuffix("Dense").removesuffix("Joints")
+    name = env_id.removeprefix("Jenga").rsplit("-v", 1)[0].removesuffix("Dense").removesuffix("Joints")
     return "PickAndPlace" if name == "Tower" else name
 
 
 def _sparse_twin(env_id: str) -> str:
-    return env_id.replace("Dense-v0", "-v0")
+    return env_id.rsplit("-v", 1)[0].removesuffix("Dense") + "-v0"
 
 
 def test_the_ladder_is_every_task_with_every_control_and_reward():
     assert ENV_IDS[0] == "JengaTower-v0" and len(ENV_IDS) == 1 + 4 * 2 * 2 == len(set(ENV_IDS))
     for task in TASKS:
-        for suffix in ("", "Dense", "Joints", "JointsDense"):
-            assert f"Jenga{task}{suffix}-v0" in ENV_IDS
-    assert env_kwargs_of("JengaBuildJointsDense-v0") == {
+        for suffix in ("", "Joints"):
+            assert f"Jenga{task}{suffix}-v0" in ENV_IDS and f"Jenga{task}{suffix}Dense-v1" in ENV_IDS
+            assert f"Jenga{task}{suffix}Dense-v0" in LEGACY_ENV_IDS
+    assert env_kwargs_of("JengaBuildJointsDense-v1") == {
+        "blocks_per_episode": 54, "start_layers": 0, "start_held": 0.0, "action_mode": "joint",
+        "reward_type": "dense", "dense_failure_penalty": 1.0}
+    assert env_kwargs_of("JengaBuildJointsDense-v0") == {  # the first version, kept for its results
         "blocks_per_episode": 54, "start_layers": 0, "start_held": 0.0, "action_mode": "joint",
         "reward_type": "dense"}
+    assert gym.make("JengaPlaceDense-v0").unwrapped.dense_failure_penalty == 0.0
     with pytest.raises(ValueError, match="'JengaStack-v0' is not an id of jenga_gym; the ids are JengaTower-v0"):
         env_kwargs_of("JengaStack-v0")
 
@@ -106,7 +111,7 @@ def test_the_same_seed_gives_the_same_episode(env_id):
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
 def test_the_scripted_expert_succeeds(env_id):
-    if env_id.endswith("Dense-v0") or env_id == jenga_gym.ENV_ID:
+    if "Dense-v" in env_id or env_id == jenga_gym.ENV_ID:
         # The reward type never enters the dynamics, and JengaTower-v0 is JengaPickAndPlace-v0: the expert's
         # episode is its twin's, step for step (so the twin's success is its own); the rewards differ.
         twin = "JengaPickAndPlace-v0" if env_id == jenga_gym.ENV_ID else _sparse_twin(env_id)

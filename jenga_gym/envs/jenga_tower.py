@@ -131,7 +131,10 @@ class JengaTowerEnv(gym.Env):
     - ``"dense"``: ``-|p_block - p_goal| - dense_yaw_weight yaw_error - dense_reach_weight reach``
       plus 1 when the block counts (m, rad, m; the yaw error is half-turn symmetric, in
       [0, 90 deg]); ``reach`` is the tool's distance to the block's top while the block is not
-      held, 0 while it is.
+      held, 0 while it is. The step that ends an episode in a failure (a collapse, or the tower
+      disturbed) also loses ``dense_failure_penalty`` per control step left to the time limit:
+      every dense step costs, so without it knocking the tower over is the quickest way out of
+      the episode (PPO learns that on ``JengaPlaceDense-v0``; the ``Dense-v1`` ids set it to 1).
 
     ``info`` (of every step, and of the reset) holds the reward's terms, which add up to it:
 
@@ -142,7 +145,12 @@ class JengaTowerEnv(gym.Env):
     reward_yaw       0                           ``-dense_yaw_weight yaw_error``
     reward_reach     0                           ``-dense_reach_weight reach``
     reward_placed    0 when it counts, else -1   1 when it counts, else 0
+    reward_failure   0                           ``-dense_failure_penalty x
+                                                 info["failure_steps_left"]``
     ===============  ==========================  =================================
+
+    ``info["failure_steps_left"]`` is the control steps left to the time limit on the step that
+    ends the episode in a failure, 0 on every other step.
 
     Besides the placement's errors and the tower's state, ``info["completes_tower"]`` says whether the
     episode's last block is the tower's 54th (its end then includes the stand test).
@@ -207,6 +215,8 @@ class JengaTowerEnv(gym.Env):
                           (``position``, ``yaw``, ``jitter_xy``, ``jitter_yaw``; m and rad)
     dense_yaw_weight      dense reward lost per rad of yaw error, in [0, 100], default 0.01
     dense_reach_weight    dense reward lost per m of reach, in [0, 100], default 0.5
+    dense_failure_penalty dense reward lost per control step left when the episode ends in
+                          a failure, in [0, 100]; default 0 (the ``Dense-v1`` ids: 1)
     end_when_disturbed    end the episode (a failure) once the tower has stayed disturbed
                           for this many control steps; default 0: never (it runs to its
                           time limit, as before)
@@ -246,6 +256,7 @@ class JengaTowerEnv(gym.Env):
         feeder: FeederConfig | dict[str, Any] | None = None,
         dense_yaw_weight: float = 0.01,
         dense_reach_weight: float = 0.5,
+        dense_failure_penalty: float = 0.0,
         end_when_disturbed: int = 0,
         obs_mode: str = "state",
         cameras: tuple[str | CameraConfig | dict[str, Any], ...] = ("scene",),
@@ -263,7 +274,8 @@ class JengaTowerEnv(gym.Env):
             self.layout, action_mode=action_mode, blocks_per_episode=blocks_per_episode, start_layers=start_layers,
             reward_type=reward_type, render_mode=render_mode, steps_per_block=steps_per_block,
             render_size=render_size, start_held=start_held, dense_yaw_weight=dense_yaw_weight,
-            dense_reach_weight=dense_reach_weight, end_when_disturbed=end_when_disturbed, obs_mode=obs_mode)
+            dense_reach_weight=dense_reach_weight, dense_failure_penalty=dense_failure_penalty,
+            end_when_disturbed=end_when_disturbed, obs_mode=obs_mode)
         self.action_mode = action_mode
         self.blocks_per_episode = int(blocks_per_episode)
         self.start_layers = start_layers
@@ -275,6 +287,7 @@ class JengaTowerEnv(gym.Env):
         self.start_held = float(start_held)
         self.dense_yaw_weight = float(dense_yaw_weight)
         self.dense_reach_weight = float(dense_reach_weight)
+        self.dense_failure_penalty = float(dense_failure_penalty)
         self.arm = arm or ArmSpec()
         self.criteria = CRITERIA
         # The scene refreezes the tower once every block is slower than the success definition's rest speed.
@@ -286,7 +299,8 @@ class JengaTowerEnv(gym.Env):
         self.controller = make_controller(action_mode, self.arm, self.goal_pose)
         self.end_when_disturbed = int(end_when_disturbed)
         self.task = PlacementTask(self.layout, self.criteria, self.blocks_per_episode, reward_type,
-                                  self.dense_yaw_weight, self.dense_reach_weight, self.end_when_disturbed)
+                                  self.dense_yaw_weight, self.dense_reach_weight, self.end_when_disturbed,
+                                  self.dense_failure_penalty)
         self.obs_mode = obs_mode
         self._images = dict(zip(("rgb", "depth"), _IMAGES[obs_mode], strict=True))
         self.cameras = _cameras(cameras) if obs_mode != "state" else ()
@@ -360,9 +374,9 @@ class JengaTowerEnv(gym.Env):
         self.scene.step(q_goal, bool(action[-1] > 0.0))
         self._steps += 1
         judged = self._read_and_judge()
-        terminated = False
+        terminated, failure_steps_left = False, 0
         if judged["collapsed"] or judged["disturbed"]:
-            terminated = True
+            terminated, failure_steps_left = True, self.max_episode_steps - self._steps
         elif judged["placed"]:
             self.scene.add_to_tower(self.task.block)
             if not self.task.count_placement(judged["errors"]):
@@ -375,7 +389,7 @@ class JengaTowerEnv(gym.Env):
                     self.task.tower_stood = self._stand_test()
         truncated = not terminated and self._steps >= self.max_episode_steps
         obs = self._observation(judged["block_settled"])
-        info = self._info(judged)
+        info = self._info(judged, failure_steps_left)
         reward = self._add_reward_terms(obs, info)
         if self.render_mode == "human":
             self.render()
@@ -442,9 +456,10 @@ class JengaTowerEnv(gym.Env):
         self._state.block_positions, self._state.block_quaternions = after, quats
         return self.task.tower_stands(before, after)
 
-    def _info(self, judged: dict[str, Any]) -> dict[str, Any]:
+    def _info(self, judged: dict[str, Any], failure_steps_left: int = 0) -> dict[str, Any]:
         info = self.task.info(judged, self._state)
         info["sim_time"] = self.scene.sim_time
+        info["failure_steps_left"] = failure_steps_left
         return info
 
     def _observation(self, settled: bool) -> dict[str, np.ndarray]:
@@ -500,7 +515,7 @@ def _checked_arguments(layout: TowerLayout, **kw: Any) -> dict[str, Any]:
         raise ValueError(f"start_held must be a probability in [0, 1], got {kw['start_held']!r}")
     if kw["obs_mode"] not in OBS_MODES:
         raise ValueError(f"obs_mode must be one of {list(OBS_MODES)}, got {kw['obs_mode']!r}")
-    for name in ("dense_yaw_weight", "dense_reach_weight"):
+    for name in ("dense_yaw_weight", "dense_reach_weight", "dense_failure_penalty"):
         if not is_number_in(kw[name], 0.0, _MAX_REWARD_WEIGHT):
             raise ValueError(f"{name} must be a number in [0, {_MAX_REWARD_WEIGHT:g}], got {kw[name]!r}")
     return {"max_start_layers": max_layers}

@@ -33,11 +33,13 @@ class PlacementTask:
     :param reward_type: ``"sparse"`` or ``"dense"`` (the environment's docstring has the terms)
     :param dense_yaw_weight: dense reward lost per rad of yaw error
     :param dense_reach_weight: dense reward lost per m of reach
+    :param end_when_disturbed: control steps of a disturbed tower that end the episode (0: never)
+    :param dense_failure_penalty: dense reward lost per control step left when the episode fails
     """
 
     def __init__(self, layout: TowerLayout, criteria: SuccessCriteria, blocks_per_episode: int,
                  reward_type: str = "sparse", dense_yaw_weight: float = 0.01, dense_reach_weight: float = 0.5,
-                 end_when_disturbed: int = 0):
+                 end_when_disturbed: int = 0, dense_failure_penalty: float = 0.0):
         self.layout = layout
         self.end_when_disturbed = end_when_disturbed
         self.criteria = criteria
@@ -45,6 +47,7 @@ class PlacementTask:
         self.reward_type = reward_type
         self.dense_yaw_weight = dense_yaw_weight
         self.dense_reach_weight = dense_reach_weight
+        self.dense_failure_penalty = dense_failure_penalty
         positions, _ = layout.all_slot_poses()
         self.slot_centres = positions - np.array([0.0, 0.0, layout.block.height / 2])
         self.slot_block: dict[int, int] = {}  # slot -> the block filling it
@@ -188,20 +191,25 @@ class PlacementTask:
         counts = (self.criteria.within(xy, z, yaw) & settled).astype(np.float64)
         if self.reward_type == "sparse":
             zero = np.zeros_like(counts)
-            return {"reward_distance": zero, "reward_yaw": zero, "reward_reach": zero, "reward_placed": counts - 1.0}
+            return {"reward_distance": zero, "reward_yaw": zero, "reward_reach": zero, "reward_placed": counts - 1.0,
+                    "reward_failure": zero}
         reach = _info_field(info, "reach_distance", np.shape(xy))
+        failure = (-self.dense_failure_penalty * _info_field(info, "failure_steps_left", np.shape(xy))
+                   if self.dense_failure_penalty else np.zeros_like(counts))
         return {
             "reward_distance": -np.sqrt(xy * xy + z * z),
             "reward_yaw": -(self.dense_yaw_weight * yaw),
             "reward_reach": -(self.dense_reach_weight * reach),
             "reward_placed": counts,
+            "reward_failure": failure,
         }
 
 
 def total_reward(terms: dict[str, np.ndarray]) -> np.ndarray:
     """The sum of the reward's terms, always in the same order (so a step's reward and
     ``compute_reward`` agree to the last bit)."""
-    return terms["reward_distance"] + terms["reward_yaw"] + terms["reward_reach"] + terms["reward_placed"]
+    return (terms["reward_distance"] + terms["reward_yaw"] + terms["reward_reach"] + terms["reward_placed"]
+            + terms["reward_failure"])
 
 
 def _info_field(info, key: str, shape: tuple[int, ...]) -> np.ndarray:
