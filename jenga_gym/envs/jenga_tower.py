@@ -190,44 +190,44 @@ class JengaTowerEnv(gym.Env):
 
     **Arguments**
 
-    ====================  ===========================================================
-    action_mode           ``"cartesian"`` (default) or ``"joint"``
-    blocks_per_episode    1 (the placement skill, default) .. 54 (the whole build)
-    start_layers          layers built and settled at reset: int, or ``"random"``
-                          (uniform over those leaving room for the episode's blocks)
-    reward_type           ``"sparse"`` (default) or ``"dense"``
-    render_mode           ``None``, ``"rgb_array"`` or ``"human"`` (PyBullet GUI)
-    feeder_jitter_xy      shorthand replacing ``feeder``'s ``jitter_xy``: position jitter
-                          half-width (m) in [0, 0.03]; default None: the feeder's (0.01)
-    feeder_jitter_yaw     shorthand replacing ``feeder``'s ``jitter_yaw``: yaw jitter
-                          half-width (rad) in [0, 45 deg]; default None: the feeder's (15 deg)
-    physics               ``"fast"`` (default), ``"full"``, ``"precise"``, a ``PhysicsConfig``
-                          or a dict of its fields
-    steps_per_block       time limit per block of the episode, default 200 (8.3 s)
-    start_held            curriculum: probability that an episode starts with its first block
-                          already in the cup, 2-6 cm above its slot (default 0: from the feeder;
-                          ``reset(options={"start_held": True})`` forces it)
-    render_size           (width, height) of ``rgb_array`` frames, default (480, 480)
-    arm                   the arm, default ``ArmSpec()`` (``spec``: its deprecated name)
-    layout                the tower, default ``TowerLayout()``
-    feeder                the pick station, configured like ``physics``: ``None`` (default
-                          ``FeederConfig()``), a ``FeederConfig`` or a dict of its fields
-                          (``position``, ``yaw``, ``jitter_xy``, ``jitter_yaw``; m and rad)
-    dense_yaw_weight      dense reward lost per rad of yaw error, in [0, 100], default 0.01
-    dense_reach_weight    dense reward lost per m of reach, in [0, 100], default 0.5
-    dense_failure_penalty dense reward lost per control step left when the episode ends in
-                          a failure, in [0, 100]; default 0 (the ``Dense-v1`` ids: 1)
-    end_when_disturbed    end the episode (a failure) once the tower has stayed disturbed
-                          for this many control steps; default 0: never (it runs to its
-                          time limit, as before)
-    obs_mode              ``"state"`` (default), ``"rgb"``, ``"depth"``, ``"rgbd"`` or
-                          ``"state+rgbd"`` (camera observations, above)
-    cameras               the cameras of an image mode: a list of preset names (``"scene"``,
-                          ``"wrist"``), ``CameraConfig`` objects or dicts of their fields
-                          (over the preset of their ``name``); default ``["scene"]``
-    camera_renderer       ``"auto"`` (default: EGL when a GPU render node is present, else
-                          PyBullet's TinyRenderer), ``"tiny"`` or ``"egl"``
-    ====================  ===========================================================
+    =====================  ===========================================================
+    action_mode            ``"cartesian"`` (default) or ``"joint"``
+    blocks_per_episode     1 (the placement skill, default) .. 54 (the whole build)
+    start_layers           layers built and settled at reset: int, or ``"random"``
+                           (uniform over those leaving room for the episode's blocks)
+    reward_type            ``"sparse"`` (default) or ``"dense"``
+    render_mode            ``None``, ``"rgb_array"`` or ``"human"`` (PyBullet GUI)
+    feeder_jitter_xy       shorthand replacing ``feeder``'s ``jitter_xy``: position jitter
+                           half-width (m) in [0, 0.03]; default None: the feeder's (0.01)
+    feeder_jitter_yaw      shorthand replacing ``feeder``'s ``jitter_yaw``: yaw jitter
+                           half-width (rad) in [0, 45 deg]; default None: the feeder's (15 deg)
+    physics                ``"fast"`` (default), ``"full"``, ``"precise"``, a ``PhysicsConfig``
+                           or a dict of its fields
+    steps_per_block        time limit per block of the episode, default 200 (8.3 s)
+    start_held             curriculum: probability that an episode starts with its first block
+                           already in the cup, 2-6 cm above its slot (default 0: from the feeder;
+                           ``reset(options={"start_held": True})`` forces it)
+    render_size            (width, height) of ``rgb_array`` frames, default (480, 480)
+    arm                    the arm, default ``ArmSpec()`` (``spec``: its deprecated name)
+    layout                 the tower, default ``TowerLayout()``
+    feeder                 the pick station, configured like ``physics``: ``None`` (default
+                           ``FeederConfig()``), a ``FeederConfig`` or a dict of its fields
+                           (``position``, ``yaw``, ``jitter_xy``, ``jitter_yaw``; m and rad)
+    dense_yaw_weight       dense reward lost per rad of yaw error, in [0, 100], default 0.01
+    dense_reach_weight     dense reward lost per m of reach, in [0, 100], default 0.5
+    dense_failure_penalty  dense reward lost per control step left when the episode ends in
+                           a failure, in [0, 100]; default 0 (the ``Dense-v1`` ids: 1)
+    end_when_disturbed     end the episode (a failure) once the tower has stayed disturbed
+                           for this many control steps; default 0: never (it runs to its
+                           time limit, as before)
+    obs_mode               ``"state"`` (default), ``"rgb"``, ``"depth"``, ``"rgbd"`` or
+                           ``"state+rgbd"`` (camera observations, above)
+    cameras                the cameras of an image mode: a list of preset names (``"scene"``,
+                           ``"wrist"``), ``CameraConfig`` objects or dicts of their fields
+                           (over the preset of their ``name``); default ``["scene"]``
+    camera_renderer        ``"auto"`` (default: EGL when a GPU render node is present, else
+                           PyBullet's TinyRenderer), ``"tiny"`` or ``"egl"``
+    =====================  ===========================================================
 
     Every argument but ``arm`` and ``layout`` has a JSON form (a string, a number, a list or a
     dict of fields), so the ``EnvSpec`` of a ``gym.make`` round-trips through JSON and rl-zoo's
