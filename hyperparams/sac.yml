@@ -22,9 +22,10 @@ JengaTower-v0:
   policy_kwargs: {net_arch: [256, 256, 256], features_extractor_class: agents.features.JengaFeatures}
 
 # The task ladder's from-scratch SAC + HER baseline on JengaPlace (the block starts in the cup above its
-# slot), with tqc.yml's ladder settings: 50 000 steps (not run yet).
+# slot), with tqc.yml's ladder settings. Its 30-minute budget: 45 000 steps, at the 25 steps per second
+# measured here (two runs at once).
 JengaPlace-v0:
-  n_timesteps: 50000
+  n_timesteps: 45000
   policy: MultiInputPolicy
   buffer_size: 300000
   batch_size: 256
