@@ -40,7 +40,6 @@ CONTROLS: dict[str, dict] = {"": {"action_mode": "cartesian"}, "Joints": {"actio
 #: Each reward's name in the ids, its version and its environment arguments.
 REWARDS: dict[str, tuple[int, dict]] = {"": (0, {"reward_type": "sparse"}),
                                         "Dense": (1, {"reward_type": "dense", "dense_failure_penalty": 1.0})}
-_DENSE_V0 = {"reward_type": "dense"}  # the Dense ids' first version: a failure only ends the episode
 
 _LADDER: dict[str, dict] = {
     f"Jenga{task}{control}{reward}-v{version}": {**task_kwargs, **control_kwargs, **reward_kwargs}
@@ -48,10 +47,10 @@ _LADDER: dict[str, dict] = {
     for control, control_kwargs in CONTROLS.items()
     for reward, (version, reward_kwargs) in REWARDS.items()
 }
+# The Dense ids' first version: the same but for the failure penalty (a failure only ended the episode).
 _LEGACY: dict[str, dict] = {
-    f"Jenga{task}{control}Dense-v0": {**task_kwargs, **control_kwargs, **_DENSE_V0}
-    for task, task_kwargs in TASKS.items()
-    for control, control_kwargs in CONTROLS.items()
+    env_id.replace("Dense-v1", "Dense-v0"): {k: v for k, v in kwargs.items() if k != "dense_failure_penalty"}
+    for env_id, kwargs in _LADDER.items() if env_id.endswith("Dense-v1")
 }
 _IDS: dict[str, dict] = {ENV_ID: {}, **_LADDER}
 #: Every current id: ``JengaTower-v0`` first, then the ladder, task by task.
