@@ -23,8 +23,9 @@ JengaTower-v0:
 
 # The task ladder's from-scratch SAC + HER baseline on JengaPlace (the block starts in the cup above its
 # slot), with tqc.yml's ladder settings. Its 30-minute budget: 45 000 steps, at the 25 steps per second
-# measured here (two runs at once).
-JengaPlace-v0:
+# measured here (two runs at once). On v1 a failure costs 1 per step left, which compute_reward reads from
+# the infos: HER copies them. (The runs of results/sweeps/sac_place were on v0: sac_v0.yml there.)
+JengaPlace-v1:
   n_timesteps: 45000
   policy: MultiInputPolicy
   buffer_size: 300000
@@ -34,5 +35,5 @@ JengaPlace-v0:
   learning_rate: 0.001
   learning_starts: 1000
   replay_buffer_class: HerReplayBuffer
-  replay_buffer_kwargs: {n_sampled_goal: 4, goal_selection_strategy: future}
+  replay_buffer_kwargs: {n_sampled_goal: 4, goal_selection_strategy: future, copy_info_dict: true}
   policy_kwargs: {net_arch: [256, 256, 256]}

@@ -1,7 +1,7 @@
 """jenga_gym: a 5-DOF arm builds a Jenga tower in PyBullet.
 
 Importing the package registers its Gymnasium ids (``ENV_IDS``: ``JengaTower-v0`` and the task ladder of
-:mod:`jenga_gym.registration`) without importing PyBullet; ``gymnasium.make("jenga_gym:JengaLayer-v0")``
+:mod:`jenga_gym.registration`) without importing PyBullet; ``gymnasium.make("jenga_gym:JengaLayer-v1")``
 imports the package for you.
 """
 

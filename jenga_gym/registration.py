@@ -1,8 +1,7 @@
 """The task ladder: every Gymnasium id of the package, generated in one loop.
 
 Four tasks of growing length, each with a ``Joints`` variant (joint-delta actions instead of cartesian)
-and a ``Dense`` one (the dense reward instead of the sparse), as ``Jenga{Task}{Joints}-v0`` and
-``Jenga{Task}{Joints}Dense-v1``:
+and a ``Dense`` one (the dense reward instead of the sparse), as ``Jenga{Task}{Joints}{Dense}-v1``:
 
 ================  ====================================================================  ======
 task              an episode                                                            blocks
@@ -15,10 +14,10 @@ task              an episode                                                    
 
 ``JengaTower-v0``, the id of the shipped models, is ``JengaPickAndPlace-v0`` by another name: the
 environment with all its defaults. Every id takes the environment's keyword arguments over its own
-(``gymnasium.make("JengaLayer-v0", start_layers=0)``). A changed default of an id gets a new version: the
-``Dense`` ids are at ``v1``, whose failures cost ``dense_failure_penalty=1`` per step left (on ``v0``, where
-a collapse only ended the episode, PPO learned to knock the tower over). The ``v0`` ``Dense`` ids are still
-registered, as they were (:data:`LEGACY_ENV_IDS`).
+(``gymnasium.make("JengaLayer-v1", start_layers=0)``). A changed default of an id gets a new version: on the
+``v1`` ids a failure costs ``failure_penalty=1`` per step left. On ``v0``, where a collapse only ended the
+episode, SAC + HER and PPO learned to knock the tower over. The ``v0`` ids are still registered,
+as they were (:data:`LEGACY_ENV_IDS`).
 """
 
 from __future__ import annotations
@@ -37,25 +36,26 @@ TASKS: dict[str, dict] = {
     "Build": {"blocks_per_episode": 54, "start_layers": 0, "start_held": 0.0},
 }
 CONTROLS: dict[str, dict] = {"": {"action_mode": "cartesian"}, "Joints": {"action_mode": "joint"}}
-#: Each reward's name in the ids, its version and its environment arguments.
-REWARDS: dict[str, tuple[int, dict]] = {"": (0, {"reward_type": "sparse"}),
-                                        "Dense": (1, {"reward_type": "dense", "dense_failure_penalty": 1.0})}
+#: Each reward's name in the ids, and its environment arguments.
+REWARDS: dict[str, dict] = {"": {"reward_type": "sparse"}, "Dense": {"reward_type": "dense"}}
+_VERSION = 1  # v1: a failed episode costs 1 per step left; v0 (LEGACY_ENV_IDS): it only ended the episode
+_FAILURE_PENALTY = {"failure_penalty": 1.0}
 
 _LADDER: dict[str, dict] = {
-    f"Jenga{task}{control}{reward}-v{version}": {**task_kwargs, **control_kwargs, **reward_kwargs}
+    f"Jenga{task}{control}{reward}-v{_VERSION}": {**task_kwargs, **control_kwargs, **reward_kwargs,
+                                                   **_FAILURE_PENALTY}
     for task, task_kwargs in TASKS.items()
     for control, control_kwargs in CONTROLS.items()
-    for reward, (version, reward_kwargs) in REWARDS.items()
+    for reward, reward_kwargs in REWARDS.items()
 }
-# The Dense ids' first version: the same but for the failure penalty (a failure only ended the episode).
 _LEGACY: dict[str, dict] = {
-    env_id.replace("Dense-v1", "Dense-v0"): {k: v for k, v in kwargs.items() if k != "dense_failure_penalty"}
-    for env_id, kwargs in _LADDER.items() if env_id.endswith("Dense-v1")
+    env_id.replace(f"-v{_VERSION}", "-v0"): {k: v for k, v in kwargs.items() if k not in _FAILURE_PENALTY}
+    for env_id, kwargs in _LADDER.items()
 }
 _IDS: dict[str, dict] = {ENV_ID: {}, **_LADDER}
 #: Every current id: ``JengaTower-v0`` first, then the ladder, task by task.
 ENV_IDS: tuple[str, ...] = tuple(_IDS)
-#: The ``Dense`` ids' first version, registered as they were for the results made with them.
+#: The ladder's first version, registered as it was for the results made with it.
 LEGACY_ENV_IDS: tuple[str, ...] = tuple(_LEGACY)
 
 

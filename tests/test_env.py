@@ -394,7 +394,7 @@ def test_bool_steps_per_block_rejected():
         ({"dense_yaw_weight": -0.01}, r"dense_yaw_weight must be a number in \[0, 100\]"),
         ({"dense_yaw_weight": True}, r"dense_yaw_weight must be a number in \[0, 100\]"),
         ({"dense_yaw_weight": "0.1"}, r"dense_yaw_weight must be a number in \[0, 100\]"),
-        ({"dense_failure_penalty": float("nan")}, r"dense_failure_penalty must be a number in \[0, 100\]"),
+        ({"failure_penalty": float("nan")}, r"failure_penalty must be a number in \[0, 100\]"),
         ({"dense_reach_weight": float("nan")}, r"dense_reach_weight must be a number in \[0, 100\]"),
         ({"dense_reach_weight": 101}, r"dense_reach_weight must be a number in \[0, 100\]"),
         ({"feeder": "left"}, r"feeder must be None, a FeederConfig or a dict of its fields"),
@@ -1052,11 +1052,13 @@ def _knock_top_block(env: JengaTowerEnv) -> None:
     p.resetBasePositionAndOrientation(body, np.asarray(position) + 0.008 * axis, quaternion, physicsClientId=c)
 
 
+@pytest.mark.parametrize("reward_type", ["dense", "sparse"])
 @pytest.mark.parametrize("penalty", [0.0, 1.0])
-def test_a_failed_episode_costs_the_dense_reward_every_step_left(penalty):
-    """With a failure penalty, ending the episode in a failure is never a way out of the dense reward's costs:
-    the last step loses the penalty for every step left to the time limit (and compute_reward agrees)."""
-    env = JengaTowerEnv(start_layers=2, end_when_disturbed=3, reward_type="dense", dense_failure_penalty=penalty)
+def test_a_failed_episode_costs_every_step_left(penalty, reward_type):
+    """With a failure penalty, ending the episode in a failure is never a way out of the reward's costs: the
+    last step loses the penalty for every step left to the time limit, whatever goal HER relabels it with
+    (and compute_reward agrees)."""
+    env = JengaTowerEnv(start_layers=2, end_when_disturbed=3, reward_type=reward_type, failure_penalty=penalty)
     obs, info = env.reset(seed=3)
     assert info["failure_steps_left"] == 0 and info["reward_failure"] == 0.0
     _knock_top_block(env)
@@ -1066,11 +1068,22 @@ def test_a_failed_episode_costs_the_dense_reward_every_step_left(penalty):
     for _ in range(3):
         obs, reward, terminated, _, info = env.step(hold)
         rewards.append(reward)
-    assert terminated and info["disturbed"] and info["failure_steps_left"] == env.max_episode_steps - 3
-    assert info["reward_failure"] == pytest.approx(-penalty * (env.max_episode_steps - 3))
+    steps_left = env.max_episode_steps - 3
+    assert terminated and info["disturbed"] and info["failure_steps_left"] == steps_left
+    assert info["reward_failure"] == pytest.approx(-penalty * steps_left)
     assert sum(info[k] for k in REWARD_TERMS) == pytest.approx(rewards[-1], abs=1e-12)
     assert env.compute_reward(obs["achieved_goal"], obs["desired_goal"], info) == rewards[-1]
     assert rewards[-1] < -190 * penalty  # the step before: a few centimetres' worth
+    if reward_type == "sparse":
+        assert rewards == [-1.0, -1.0, -1.0 - penalty * steps_left]
+        reached = obs["achieved_goal"].copy()
+        reached[5] = 0.0  # a relabelled goal: the held block's own pose, which it reaches
+        assert env.compute_reward(reached, reached, info) == -penalty * steps_left
+        if penalty:
+            with pytest.raises(KeyError, match="copy_info_dict=True"):  # HerReplayBuffer's infos without it
+                env.compute_reward(obs["achieved_goal"][None], obs["desired_goal"][None], [{}])
+        else:
+            assert env.compute_reward(obs["achieved_goal"][None], obs["desired_goal"][None], [{}]) == [-1.0]
     env.close()
 
 

@@ -31,22 +31,27 @@ def _task(env_id: str) -> str:
 
 
 def _sparse_twin(env_id: str) -> str:
-    return env_id.rsplit("-v", 1)[0].removesuffix("Dense") + "-v0"
+    return env_id.rsplit("-v", 1)[0].removesuffix("Dense") + "-v1"
 
 
 def test_the_ladder_is_every_task_with_every_control_and_reward():
     assert ENV_IDS[0] == "JengaTower-v0" and len(ENV_IDS) == 1 + 4 * 2 * 2 == len(set(ENV_IDS))
     for task in TASKS:
         for suffix in ("", "Joints"):
-            assert f"Jenga{task}{suffix}-v0" in ENV_IDS and f"Jenga{task}{suffix}Dense-v1" in ENV_IDS
-            assert f"Jenga{task}{suffix}Dense-v0" in LEGACY_ENV_IDS
+            assert f"Jenga{task}{suffix}-v1" in ENV_IDS and f"Jenga{task}{suffix}Dense-v1" in ENV_IDS
+            assert {f"Jenga{task}{suffix}-v0", f"Jenga{task}{suffix}Dense-v0"} <= set(LEGACY_ENV_IDS)
+    assert len(LEGACY_ENV_IDS) == 4 * 2 * 2 and not set(LEGACY_ENV_IDS) & set(ENV_IDS)
+    assert env_kwargs_of("JengaPlace-v1") == {
+        "blocks_per_episode": 1, "start_layers": "random", "start_held": 1.0, "action_mode": "cartesian",
+        "reward_type": "sparse", "failure_penalty": 1.0}
     assert env_kwargs_of("JengaBuildJointsDense-v1") == {
         "blocks_per_episode": 54, "start_layers": 0, "start_held": 0.0, "action_mode": "joint",
-        "reward_type": "dense", "dense_failure_penalty": 1.0}
+        "reward_type": "dense", "failure_penalty": 1.0}
     assert env_kwargs_of("JengaBuildJointsDense-v0") == {  # the first version, kept for its results
         "blocks_per_episode": 54, "start_layers": 0, "start_held": 0.0, "action_mode": "joint",
         "reward_type": "dense"}
-    assert gym.make("JengaPlaceDense-v0").unwrapped.dense_failure_penalty == 0.0
+    for legacy in ("JengaPlaceDense-v0", "JengaPlace-v0"):
+        assert gym.make(legacy).unwrapped.failure_penalty == 0.0
     with pytest.raises(ValueError, match="'JengaStack-v0' is not an id of jenga_gym; the ids are JengaTower-v0"):
         env_kwargs_of("JengaStack-v0")
 
@@ -64,7 +69,7 @@ def test_every_id_makes_the_env_it_names(env_id):
 
 
 def test_an_id_takes_the_environment_arguments_over_its_own():
-    env = gym.make("JengaLayer-v0", start_layers=4, action_mode="joint")
+    env = gym.make("JengaLayer-v1", start_layers=4, action_mode="joint")
     try:
         unwrapped = env.unwrapped
         assert (unwrapped.start_layers, unwrapped.action_mode, unwrapped.blocks_per_episode) == (4, "joint", 3)
@@ -124,7 +129,7 @@ def test_the_scripted_expert_succeeds(env_id):
     env = gym.make(env_id)
     try:
         expert = ScriptedExpert.for_env(env.unwrapped)
-        if env_id == "JengaBuildJoints-v0":
+        if env_id == "JengaBuildJoints-v1":
             obs, info = env.reset(seed=1000)
             while info["blocks_placed"] < JOINT_BUILD_BLOCKS:
                 obs, _, terminated, truncated, info = env.step(expert.predict(obs)[0])

@@ -838,7 +838,7 @@ def test_every_shipped_entry_names_a_registered_id_and_makes_a_config():
             config = _config("--algo", algo, "--env", env_id, "-conf", str(path))
             assert config.env_id == env_id and config.algo == algo
             seen.add(env_id)
-    assert {"JengaPlace-v0", "JengaPickAndPlace-v0", "JengaLayer-v0", "JengaPlaceDense-v1"} <= seen
+    assert {"JengaPlace-v1", "JengaPickAndPlace-v1", "JengaLayer-v1", "JengaPlaceDense-v1"} <= seen
 
 
 def test_a_run_without_evaluation_episodes_draws_no_empty_curve(yamls, tmp_path):

@@ -123,7 +123,8 @@ class JengaTowerEnv(gym.Env):
     ``desired_goal`` is its slot's, with ``settled`` 1.
 
     **Rewards** (``compute_reward(achieved_goal, desired_goal, info)`` equals the step's reward,
-    vectorised, so ``HerReplayBuffer`` works; the sparse reward needs nothing from ``info``). A
+    vectorised, so ``HerReplayBuffer`` works; without a failure penalty, the sparse reward needs
+    nothing from ``info``). A
     block *counts* when it is within 5 mm x-y, 3 mm z and 5 deg yaw of the goal, and settled
     when the goal asks for it:
 
@@ -131,10 +132,13 @@ class JengaTowerEnv(gym.Env):
     - ``"dense"``: ``-|p_block - p_goal| - dense_yaw_weight yaw_error - dense_reach_weight reach``
       plus 1 when the block counts (m, rad, m; the yaw error is half-turn symmetric, in
       [0, 90 deg]); ``reach`` is the tool's distance to the block's top while the block is not
-      held, 0 while it is. The step that ends an episode in a failure (a collapse, or the tower
-      disturbed) also loses ``dense_failure_penalty`` per control step left to the time limit:
-      every dense step costs, so without it knocking the tower over is the quickest way out of
-      the episode (PPO learns that on ``JengaPlaceDense-v0``; the ``Dense-v1`` ids set it to 1).
+      held, 0 while it is.
+
+    On either reward, the step that ends an episode in a failure (a collapse, or the tower
+    disturbed) also loses ``failure_penalty`` per control step left to the time limit. Every step
+    of an unplaced block costs, so without it knocking the tower over is the quickest way out of
+    the episode (PPO learns that on ``JengaPlaceDense-v0``, SAC + HER on ``JengaPlace-v0``; the
+    ``v1`` ids of the ladder set it to 1, and ``compute_reward`` then needs ``info``).
 
     ``info`` (of every step, and of the reset) holds the reward's terms, which add up to it:
 
@@ -145,7 +149,7 @@ class JengaTowerEnv(gym.Env):
     reward_yaw       0                           ``-dense_yaw_weight yaw_error``
     reward_reach     0                           ``-dense_reach_weight reach``
     reward_placed    0 when it counts, else -1   1 when it counts, else 0
-    reward_failure   0                           ``-dense_failure_penalty x
+    reward_failure   as in the dense column      ``-failure_penalty x
                                                  info["failure_steps_left"]``
     ===============  ==========================  =================================
 
@@ -215,8 +219,8 @@ class JengaTowerEnv(gym.Env):
                            (``position``, ``yaw``, ``jitter_xy``, ``jitter_yaw``; m and rad)
     dense_yaw_weight       dense reward lost per rad of yaw error, in [0, 100], default 0.01
     dense_reach_weight     dense reward lost per m of reach, in [0, 100], default 0.5
-    dense_failure_penalty  dense reward lost per control step left when the episode ends in
-                           a failure, in [0, 100]; default 0 (the ``Dense-v1`` ids: 1)
+    failure_penalty        reward lost per control step left when the episode ends in a
+                           failure, in [0, 100]; default 0 (the ``v1`` ids of the ladder: 1)
     end_when_disturbed     end the episode (a failure) once the tower has stayed disturbed
                            for this many control steps; default 0: never (it runs to its
                            time limit, as before)
@@ -256,7 +260,7 @@ class JengaTowerEnv(gym.Env):
         feeder: FeederConfig | dict[str, Any] | None = None,
         dense_yaw_weight: float = 0.01,
         dense_reach_weight: float = 0.5,
-        dense_failure_penalty: float = 0.0,
+        failure_penalty: float = 0.0,
         end_when_disturbed: int = 0,
         obs_mode: str = "state",
         cameras: tuple[str | CameraConfig | dict[str, Any], ...] = ("scene",),
@@ -274,7 +278,7 @@ class JengaTowerEnv(gym.Env):
             self.layout, action_mode=action_mode, blocks_per_episode=blocks_per_episode, start_layers=start_layers,
             reward_type=reward_type, render_mode=render_mode, steps_per_block=steps_per_block,
             render_size=render_size, start_held=start_held, dense_yaw_weight=dense_yaw_weight,
-            dense_reach_weight=dense_reach_weight, dense_failure_penalty=dense_failure_penalty,
+            dense_reach_weight=dense_reach_weight, failure_penalty=failure_penalty,
             end_when_disturbed=end_when_disturbed, obs_mode=obs_mode)
         self.action_mode = action_mode
         self.blocks_per_episode = int(blocks_per_episode)
@@ -287,7 +291,7 @@ class JengaTowerEnv(gym.Env):
         self.start_held = float(start_held)
         self.dense_yaw_weight = float(dense_yaw_weight)
         self.dense_reach_weight = float(dense_reach_weight)
-        self.dense_failure_penalty = float(dense_failure_penalty)
+        self.failure_penalty = float(failure_penalty)
         self.arm = arm or ArmSpec()
         self.criteria = CRITERIA
         # The scene refreezes the tower once every block is slower than the success definition's rest speed.
@@ -300,7 +304,7 @@ class JengaTowerEnv(gym.Env):
         self.end_when_disturbed = int(end_when_disturbed)
         self.task = PlacementTask(self.layout, self.criteria, self.blocks_per_episode, reward_type,
                                   self.dense_yaw_weight, self.dense_reach_weight, self.end_when_disturbed,
-                                  self.dense_failure_penalty)
+                                  self.failure_penalty)
         self.obs_mode = obs_mode
         self._images = dict(zip(("rgb", "depth"), _IMAGES[obs_mode], strict=True))
         self.cameras = _cameras(cameras) if obs_mode != "state" else ()
@@ -515,7 +519,7 @@ def _checked_arguments(layout: TowerLayout, **kw: Any) -> dict[str, Any]:
         raise ValueError(f"start_held must be a probability in [0, 1], got {kw['start_held']!r}")
     if kw["obs_mode"] not in OBS_MODES:
         raise ValueError(f"obs_mode must be one of {list(OBS_MODES)}, got {kw['obs_mode']!r}")
-    for name in ("dense_yaw_weight", "dense_reach_weight", "dense_failure_penalty"):
+    for name in ("dense_yaw_weight", "dense_reach_weight", "failure_penalty"):
         if not is_number_in(kw[name], 0.0, _MAX_REWARD_WEIGHT):
             raise ValueError(f"{name} must be a number in [0, {_MAX_REWARD_WEIGHT:g}], got {kw[name]!r}")
     return {"max_start_layers": max_layers}

@@ -34,12 +34,12 @@ class PlacementTask:
     :param dense_yaw_weight: dense reward lost per rad of yaw error
     :param dense_reach_weight: dense reward lost per m of reach
     :param end_when_disturbed: control steps of a disturbed tower that end the episode (0: never)
-    :param dense_failure_penalty: dense reward lost per control step left when the episode fails
+    :param failure_penalty: reward lost per control step left when the episode fails
     """
 
     def __init__(self, layout: TowerLayout, criteria: SuccessCriteria, blocks_per_episode: int,
                  reward_type: str = "sparse", dense_yaw_weight: float = 0.01, dense_reach_weight: float = 0.5,
-                 end_when_disturbed: int = 0, dense_failure_penalty: float = 0.0):
+                 end_when_disturbed: int = 0, failure_penalty: float = 0.0):
         self.layout = layout
         self.end_when_disturbed = end_when_disturbed
         self.criteria = criteria
@@ -47,7 +47,7 @@ class PlacementTask:
         self.reward_type = reward_type
         self.dense_yaw_weight = dense_yaw_weight
         self.dense_reach_weight = dense_reach_weight
-        self.dense_failure_penalty = dense_failure_penalty
+        self.failure_penalty = failure_penalty
         positions, _ = layout.all_slot_poses()
         self.slot_centres = positions - np.array([0.0, 0.0, layout.block.height / 2])
         self.slot_block: dict[int, int] = {}  # slot -> the block filling it
@@ -189,13 +189,13 @@ class PlacementTask:
         # A goal asking for a settled block needs one; a relabelled goal of a held block does not.
         settled = (achieved_goal[..., 5] >= 0.5) | (desired_goal[..., 5] < 0.5)
         counts = (self.criteria.within(xy, z, yaw) & settled).astype(np.float64)
+        failure = (-self.failure_penalty * _info_field(info, "failure_steps_left", np.shape(xy))
+                   if self.failure_penalty else np.zeros_like(counts))
         if self.reward_type == "sparse":
             zero = np.zeros_like(counts)
             return {"reward_distance": zero, "reward_yaw": zero, "reward_reach": zero, "reward_placed": counts - 1.0,
-                    "reward_failure": zero}
+                    "reward_failure": failure}
         reach = _info_field(info, "reach_distance", np.shape(xy))
-        failure = (-self.dense_failure_penalty * _info_field(info, "failure_steps_left", np.shape(xy))
-                   if self.dense_failure_penalty else np.zeros_like(counts))
         return {
             "reward_distance": -np.sqrt(xy * xy + z * z),
             "reward_yaw": -(self.dense_yaw_weight * yaw),
@@ -220,6 +220,6 @@ def _info_field(info, key: str, shape: tuple[int, ...]) -> np.ndarray:
         return np.asarray([i[key] for i in np.ravel(info)]).reshape(shape)
     except KeyError:
         raise KeyError(
-            f"the dense reward needs info[{key!r}]; with HerReplayBuffer pass replay_buffer_kwargs "
-            "copy_info_dict=True, or use reward_type='sparse'"
+            f"this reward needs info[{key!r}] (the dense reward, or a failure_penalty); with HerReplayBuffer "
+            "pass replay_buffer_kwargs copy_info_dict=True, or use reward_type='sparse' and failure_penalty=0"
         ) from None
