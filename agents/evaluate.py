@@ -4,6 +4,9 @@
 prints one table and writes ``results.json``, ``results.md`` and ``success.png`` to the folder.
 Episode ``i`` uses seed ``--seed + i``; with ``start_layers`` "random" (the default) episode ``i``
 starts on layer ``i mod (max + 1)``, so every layer is covered evenly whatever the count.
+Besides the table's numbers, ``results.json`` keeps each episode, and of those that ended with a block
+unplaced, where that block was left (``unplaced``) and the medians of it (``unplaced_start_xy_mm``: its
+x-y error to the slot when it came up, ``unplaced_end_xy_mm``: at the end, ``unplaced_held_at_end``).
 
 The episodes run one after another, in ``--n-envs`` worker processes of this machine, or as Ray tasks of
 one CPU each with ``--ray-address`` (:mod:`agents.distributed`: ``local`` for this machine's cores, ``auto``
@@ -171,9 +174,24 @@ def summarize(results: dict[str, list[EpisodeResult]]) -> dict[str, dict]:
             "sim_seconds_per_block": sum(e.sim_time for e in episodes) / placed if placed else None,
             "wall_seconds": float(sum(e.wall_time for e in episodes)),
             "start_layers": sorted({e.start_layers for e in episodes}),
+            **_unplaced_summary([e.unplaced for e in episodes if e.unplaced is not None]),
         }
         summary[name] = row
     return summary
+
+
+def _unplaced_summary(unplaced: list[dict]) -> dict:
+    """How far from their slots the episodes' last, unplaced blocks were left (medians, mm): a from-scratch
+    policy that lets go at once leaves its block about where it came up."""
+    if not unplaced:
+        return {"unplaced_blocks": 0, "unplaced_start_xy_mm": None, "unplaced_end_xy_mm": None,
+                "unplaced_held_at_end": None}
+    return {
+        "unplaced_blocks": len(unplaced),
+        "unplaced_start_xy_mm": 1000 * float(np.median([u["start_xy"] for u in unplaced])),
+        "unplaced_end_xy_mm": 1000 * float(np.median([u["xy"] for u in unplaced])),
+        "unplaced_held_at_end": float(np.mean([u["held"] for u in unplaced])),
+    }
 
 
 _COLUMNS = (

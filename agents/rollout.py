@@ -35,6 +35,9 @@ class EpisodeResult:
     sim_time: float
     wall_time: float
     errors: list[dict[str, float]] = field(default_factory=list)
+    #: Where the block the episode ended on was left, if it was not placed: its errors to the slot at the end
+    #: (``xy``, ``z``, ``yaw``), its x-y error when it came up (``start_xy``) and whether it was still held.
+    unplaced: dict[str, float | bool] | None = None
 
 
 def episode_options(env: gym.Env, env_kwargs: dict, index: int) -> dict | None:
@@ -57,19 +60,26 @@ def run_episode(policy, env: gym.Env, seed: int, options: dict | None, name: str
     start = time.perf_counter()
     policy = lean(policy)  # an SB3 model's one-observation predict without its per-call overhead
     obs, info = env.reset(seed=seed, options=options)
-    steps = 0
+    steps, start_xy = 0, float(info["block_xy_error"])
     while True:
         action, _ = policy.predict(obs, deterministic=True)
+        placed_before = info["blocks_placed"]
         obs, _, terminated, truncated, info = env.step(action)
         if on_step is not None:
             on_step(steps)
         steps += 1
+        if info["blocks_placed"] != placed_before:  # the next block came up
+            start_xy = float(info["block_xy_error"])
         if terminated or truncated:
             break
+    unplaced = None
+    if info["blocks_placed"] < info["blocks_to_place"]:
+        unplaced = {"xy": float(info["block_xy_error"]), "z": float(info["block_z_error"]),
+                    "yaw": float(info["block_yaw_error"]), "start_xy": start_xy, "held": bool(info["block_held"])}
     return EpisodeResult(
         policy=name, seed=seed, start_layers=info["start_layers"], blocks_to_place=info["blocks_to_place"],
         blocks_placed=info["blocks_placed"], success=bool(info["is_success"]), collapsed=bool(info["collapsed"]),
         completes_tower=bool(info["completes_tower"]), tower_stood=info["tower_stood"], steps=steps,
         sim_time=float(info["sim_time"]),
-        wall_time=time.perf_counter() - start, errors=list(info["placement_errors"]),
+        wall_time=time.perf_counter() - start, errors=list(info["placement_errors"]), unplaced=unplaced,
     )

@@ -106,6 +106,26 @@ def test_scripted_places_every_block_random_none(results):
     assert all(0 < e.steps < 200 for e in scripted)
 
 
+def test_an_unplaced_block_is_recorded_where_it_was_left(results):
+    assert all(e.unplaced is None for e in results["scripted"])
+    env = gym.make("JengaTower-v0")
+    try:
+        for e in results["random"]:
+            _, info = env.reset(seed=e.seed, options={"start_layers": e.start_layers})
+            assert e.unplaced["start_xy"] == info["block_xy_error"]  # the feeder's block, as it came up
+            assert set(e.unplaced) == {"xy", "z", "yaw", "start_xy", "held"}
+            assert e.unplaced["xy"] > CRITERIA.xy_tolerance and isinstance(e.unplaced["held"], bool)
+    finally:
+        env.close()
+    summary = summarize(results)
+    assert summary["scripted"]["unplaced_blocks"] == 0 and summary["scripted"]["unplaced_end_xy_mm"] is None
+    s, random = summary["random"], results["random"]
+    assert s["unplaced_blocks"] == EPISODES
+    assert s["unplaced_start_xy_mm"] == pytest.approx(1000 * np.median([e.unplaced["start_xy"] for e in random]))
+    assert s["unplaced_end_xy_mm"] == pytest.approx(1000 * np.median([e.unplaced["xy"] for e in random]))
+    assert s["unplaced_held_at_end"] == pytest.approx(np.mean([e.unplaced["held"] for e in random]))
+
+
 def test_summary_consistent_with_episodes(results):
     summary = summarize(results)
     assert list(summary) == ["scripted", "random"]

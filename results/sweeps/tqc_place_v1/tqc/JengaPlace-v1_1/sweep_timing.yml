@@ -1,0 +1,6 @@
+wall_seconds: 1470.8
+sessions:
+- started: '2026-12-23T14:43:27+00:00'
+  action: started
+  wall_seconds: 1470.8
+  returncode: 0
