@@ -124,9 +124,8 @@ class JengaTowerEnv(gym.Env):
 
     **Rewards** (``compute_reward(achieved_goal, desired_goal, info)`` equals the step's reward,
     vectorised, so ``HerReplayBuffer`` works; without a failure penalty, the sparse reward needs
-    nothing from ``info``). A
-    block *counts* when it is within 5 mm x-y, 3 mm z and 5 deg yaw of the goal, and settled
-    when the goal asks for it:
+    nothing from ``info``). A block *counts* when it is within 5 mm x-y, 3 mm z and 5 deg yaw of
+    the goal, and settled when the goal asks for it:
 
     - ``"sparse"``: 0 when the block counts, else -1.
     - ``"dense"``: ``-|p_block - p_goal| - dense_yaw_weight yaw_error - dense_reach_weight reach``
