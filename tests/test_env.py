@@ -14,6 +14,7 @@ import pybullet as p
 import pytest
 
 import jenga_gym
+from agents.rollout import run_episode
 from agents.scripted import ScriptedExpert
 from jenga_gym import ENV_ID
 from jenga_gym.envs.jenga_tower import JengaTowerEnv, obs_field
@@ -1091,3 +1092,40 @@ def test_end_when_disturbed_is_checked():
     with pytest.raises(ValueError, match=r"end_when_disturbed must be an int in \[0, 100000\] \(control steps; 0: "
                                          r"never\), got -1"):
         JengaTowerEnv(end_when_disturbed=-1)
+
+
+@pytest.mark.parametrize("release_steps", [1, 3])
+def test_the_vacuum_lets_go_once_its_command_is_off_release_steps_in_a_row(release_steps):
+    env = JengaTowerEnv(start_layers=2, start_held=1.0, release_steps=release_steps)
+    _, info = env.reset(seed=5)
+    assert info["block_held"]
+
+    def command(on: bool) -> bool:
+        action = np.zeros(env.action_space.shape, dtype=np.float32)
+        action[-1] = 1.0 if on else -1.0
+        return env.step(action)[4]["block_held"]
+
+    assert [command(False) for _ in range(release_steps - 1)] == [True] * (release_steps - 1)
+    if release_steps > 1:
+        assert command(True)  # the command back on: the count starts again
+        assert [command(False) for _ in range(release_steps - 1)] == [True] * (release_steps - 1)
+    assert not command(False)
+    env.close()
+
+
+def test_the_expert_waits_for_the_vacuum_to_vent():
+    """With a vacuum that takes 5 steps to let go, the expert still places every block, 4 steps later."""
+    steps = {}
+    for release_steps in (1, 5):
+        env = gym.make("JengaPlace-v1", release_steps=release_steps)
+        expert = ScriptedExpert.for_env(env.unwrapped)
+        results = [run_episode(expert, env, 1000 + i, {"start_layers": 3 * i}) for i in range(3)]
+        assert all(r.success for r in results)
+        steps[release_steps] = [r.steps for r in results]
+        env.close()
+    assert steps[5] == [n + 4 for n in steps[1]]
+
+
+def test_release_steps_is_checked():
+    with pytest.raises(ValueError, match=r"release_steps must be an int in \[1, 50\] \(control steps\), got 0"):
+        JengaTowerEnv(release_steps=0)

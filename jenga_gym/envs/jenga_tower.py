@@ -62,9 +62,9 @@ class JengaTowerEnv(gym.Env):
     ============  =====  =========================================  ==================
     cartesian     0-2    tool target x, y, z delta                  15 mm per step
     cartesian     3      tool yaw delta                             0.15 rad per step
-    cartesian     4      suction on if > 0                          -
+    cartesian     4      suction on if > 0 (``release_steps``)      -
     joint         0-4    joint goal delta q1..q5                    0.05 rad per step
-    joint         5      suction on if > 0                          -
+    joint         5      suction on if > 0 (``release_steps``)      -
     ============  =====  =========================================  ==================
 
     In cartesian mode the new tool target (the previous one plus the delta, at most 40 mm ahead
@@ -223,6 +223,9 @@ class JengaTowerEnv(gym.Env):
     end_when_disturbed     end the episode (a failure) once the tower has stayed disturbed
                            for this many control steps; default 0: never (it runs to its
                            time limit, as before)
+    release_steps          control steps the vacuum takes to vent, in [1, 50]: a held block
+                           is let go once the suction command has been off this many steps
+                           in a row; default 1 (at the first)
     obs_mode               ``"state"`` (default), ``"rgb"``, ``"depth"``, ``"rgbd"`` or
                            ``"state+rgbd"`` (camera observations, above)
     cameras                the cameras of an image mode: a list of preset names (``"scene"``,
@@ -261,6 +264,7 @@ class JengaTowerEnv(gym.Env):
         dense_reach_weight: float = 0.5,
         failure_penalty: float = 0.0,
         end_when_disturbed: int = 0,
+        release_steps: int = 1,
         obs_mode: str = "state",
         cameras: tuple[str | CameraConfig | dict[str, Any], ...] = ("scene",),
         camera_renderer: str = "auto",
@@ -278,7 +282,7 @@ class JengaTowerEnv(gym.Env):
             reward_type=reward_type, render_mode=render_mode, steps_per_block=steps_per_block,
             render_size=render_size, start_held=start_held, dense_yaw_weight=dense_yaw_weight,
             dense_reach_weight=dense_reach_weight, failure_penalty=failure_penalty,
-            end_when_disturbed=end_when_disturbed, obs_mode=obs_mode)
+            end_when_disturbed=end_when_disturbed, release_steps=release_steps, obs_mode=obs_mode)
         self.action_mode = action_mode
         self.blocks_per_episode = int(blocks_per_episode)
         self.start_layers = start_layers
@@ -294,8 +298,10 @@ class JengaTowerEnv(gym.Env):
         self.arm = arm or ArmSpec()
         self.criteria = CRITERIA
         # The scene refreezes the tower once every block is slower than the success definition's rest speed.
+        self.release_steps = int(release_steps)
         self.scene = JengaScene(self.arm, self.layout, _physics(physics), _feeder(feeder, feeder_jitter_xy,
-                                feeder_jitter_yaw), gui=render_mode == "human", rest_speed=self.criteria.rest_speed)
+                                feeder_jitter_yaw), gui=render_mode == "human", rest_speed=self.criteria.rest_speed,
+                                release_steps=self.release_steps)
         self.feeder = self.scene.feeder  # as the arm and the layout: what an expert built for this env reads
         self.home_q = inverse_kinematics(HOME_TOOL, None, spec=self.arm)
         self.goal_pose = GoalPose(self.arm)
@@ -511,6 +517,8 @@ def _checked_arguments(layout: TowerLayout, **kw: Any) -> dict[str, Any]:
     if not is_int_in(kw["end_when_disturbed"], 0, 100_000):
         raise ValueError(f"end_when_disturbed must be an int in [0, 100000] (control steps; 0: never), got "
                          f"{kw['end_when_disturbed']!r}")
+    if not is_int_in(kw["release_steps"], 1, 50):
+        raise ValueError(f"release_steps must be an int in [1, 50] (control steps), got {kw['release_steps']!r}")
     size = kw["render_size"]
     if not (len(size) == 2 and all(is_int_in(v, 16, 4096) for v in size)):
         raise ValueError(f"render_size must be (width, height) with ints in [16, 4096], got {size!r}")

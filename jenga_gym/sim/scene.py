@@ -114,11 +114,12 @@ class JengaScene:
     :param rest_speed: a block slower than this (m/s), and turning slower than 0.1 rad/s, rests;
         the tower is frozen again once every block rests. The environment passes its success
         definition's rest speed, so the freezing and the judging of a placement agree.
+    :param release_steps: control steps the vacuum takes to let go (:class:`Suction`)
     """
 
     def __init__(self, spec: ArmSpec | None = None, layout: TowerLayout | None = None,
                  physics: PhysicsConfig | None = None, feeder: FeederConfig | None = None, gui: bool = False,
-                 rest_speed: float = 0.005):
+                 rest_speed: float = 0.005, release_steps: int = 1):
         if not (is_finite_number(rest_speed) and 0.0 < rest_speed <= 0.1):
             raise ValueError(f"rest_speed must be in (0, 0.1] m/s, got {rest_speed!r}")
         self.spec = spec or ArmSpec()
@@ -129,7 +130,7 @@ class JengaScene:
         self.world = World(self.physics, gui=gui)
         self.arm = Arm(self.world, self.spec)
         self.blocks = Blocks(self.world, self.layout.block)
-        self.suction = Suction(self.arm, self.blocks)
+        self.suction = Suction(self.arm, self.blocks, release_steps=release_steps)
         self.settling = False
         self.tower_blocks: set[int] = set()  # placed blocks: the only ones ever frozen
         self._guard_start = np.zeros((0, 3))  # block positions at the last top-only wake

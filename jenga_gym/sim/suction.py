@@ -22,13 +22,18 @@ class Suction:
     :param blocks: what it can pick
     :param max_force: holding force of the vacuum (N); a held block weighs about 0.17 N
     :param max_tilt: largest angle between the contact normal and the vertical that still seals (rad)
+    :param release_steps: control steps the vacuum takes to vent: a held block is let go once the command
+        has been off this many steps in a row (1: at the first)
     """
 
-    def __init__(self, arm: Arm, blocks: Blocks, max_force: float = 10.0, max_tilt: float = math.radians(25)):
+    def __init__(self, arm: Arm, blocks: Blocks, max_force: float = 10.0, max_tilt: float = math.radians(25),
+                 release_steps: int = 1):
         self.arm = arm
         self.blocks = blocks
         self.max_force = max_force
         self._min_normal_z = math.cos(max_tilt)
+        self.release_steps = int(release_steps)
+        self._off_steps = 0  # control steps the command has been off, in a row
         self.on = False
         self.held: int | None = None
         self._constraint = -1
@@ -42,12 +47,15 @@ class Suction:
         self.on = False
         self.held = None
         self._constraint = -1
+        self._off_steps = 0
         self.cup_collides = True
 
     def set(self, on: bool) -> bool:
-        """Switch the vacuum. :return: True when this released a held block."""
+        """The vacuum's command for one control step. :return: True when this released a held block
+        (the command off for ``release_steps`` steps in a row)."""
         self.on = bool(on)
-        if not self.on and self.held is not None:
+        self._off_steps = 0 if self.on else self._off_steps + 1
+        if self._off_steps >= self.release_steps and self.held is not None:
             self.set_cup_collision(True)
             p.removeConstraint(self._constraint, physicsClientId=self.arm.world.client)
             self.held, self._constraint = None, -1
