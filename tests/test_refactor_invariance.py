@@ -13,6 +13,11 @@ on 2026-12-21: on the machine of that day (an AMD EPYC with AVX-512 VNNI and BF1
 ones too, differed from the fixture with the code of the last landed commit as well, so that machine's last
 bits differ beyond numpy's kernels; there the code of the change gave the same 18 digests as that commit.
 
+The last bits differ between some machines beyond numpy's kernels too (PyBullet's compiled code), so the
+fixture keeps one set of digests per kind of machine met (``digests``, ``digests_of_other_machines``), each
+recorded from the code before a change on that machine. An episode must match one of them; ``--record``,
+a deliberate change, writes only this machine's set (the others are then out of date).
+
 The episodes are hashed in a child process whose numpy keeps to the x86-64-v3 (AVX2) kernels: on a CPU
 with AVX-512 numpy dispatches its trigonometry to other kernels, whose last bits differ, and every
 episode's digest with them (measured on an AMD EPYC with AVX-512: all 16 expert and model digests
@@ -164,7 +169,9 @@ def digests() -> dict[str, str]:
 def test_episode_is_bit_identical_to_the_recording(name, digests):
     if CASES[name][0] == "model":
         pytest.importorskip("stable_baselines3")
-    assert digests[name] == _recorded()["digests"][name], f"{name}: the episode changed"
+    recorded = _recorded()
+    known = [recorded["digests"]] + [m["digests"] for m in recorded.get("digests_of_other_machines", [])]
+    assert digests[name] in {d[name] for d in known}, f"{name}: the episode changed"
 
 
 def record() -> None:
