@@ -13,7 +13,7 @@ on 2026-12-21: on the machine of that day (an AMD EPYC with AVX-512 VNNI and BF1
 ones too, differed from the fixture with the code of the last landed commit as well, so that machine's last
 bits differ beyond numpy's kernels; there the code of the change gave the same 18 digests as that commit.
 
-The last bits differ between some machines beyond numpy's kernels too (PyBullet's compiled code), so the
+The last bits differ between some machines beyond numpy's kernels too (the cause is not pinned down), so the
 fixture keeps one set of digests per kind of machine met (``digests``, ``digests_of_other_machines``), each
 recorded from the code before a change on that machine. An episode must match one of them; ``--record``,
 a deliberate change, writes only this machine's set (the others are then out of date).
