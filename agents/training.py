@@ -65,7 +65,7 @@ if TYPE_CHECKING:
     from importlib.resources.abc import Traversable
 
 __all__ = ["OFF_POLICY", "DEFAULTS", "TrainConfig", "Experiment", "train", "hyperparams_file", "load_hyperparams",
-           "algo_kwargs", "make_env", "build_parser", "main"]
+           "algo_kwargs", "policy_kwargs", "make_env", "build_parser", "main"]
 
 OFF_POLICY = ("sac", "td3", "ddpg", "tqc")
 CHECKOUT_HYPERPARAMS = Path(__file__).resolve().parent.parent / "hyperparams"
@@ -321,14 +321,37 @@ def algo_kwargs(hp: dict[str, Any], n_actions: int) -> dict[str, Any]:
     kwargs = {k: v for k, v in hp.items() if k not in _OWN_KEYS}
     if kwargs.get("replay_buffer_class") == "HerReplayBuffer":
         kwargs["replay_buffer_class"] = HerReplayBuffer
-    policy_kwargs = dict(kwargs.get("policy_kwargs") or {})
-    if isinstance(policy_kwargs.get("features_extractor_class"), str):
-        policy_kwargs["features_extractor_class"] = _import_object(policy_kwargs["features_extractor_class"])
-        kwargs["policy_kwargs"] = policy_kwargs
+    if "policy_kwargs" in kwargs:
+        kwargs["policy_kwargs"] = policy_kwargs(kwargs["policy_kwargs"])
     noise = kwargs.pop("noise_std", None)
     if noise is not None:
         kwargs["action_noise"] = NormalActionNoise(np.zeros(n_actions), float(noise) * np.ones(n_actions))
     return kwargs
+
+
+_CLASS_KWARGS = ("features_extractor_class", "activation_fn")
+
+
+def policy_kwargs(value: dict[str, Any] | str | None) -> dict[str, Any]:
+    """A YAML entry's ``policy_kwargs`` as SB3 takes them.
+
+    Two forms: a mapping whose classes are dotted names (``activation_fn: torch.nn.ReLU``), or
+    rl-baselines3-zoo's string (``"dict(net_arch=dict(pi=[64], vf=[64]), activation_fn=nn.ReLU)"``),
+    which the zoo's Optuna search writes and which is read here, as in the zoo, as a Python expression with
+    only ``dict`` and ``nn`` (``torch.nn``) in scope, so that one entry runs under both.
+    """
+    if value is None:
+        return {}
+    if isinstance(value, str):
+        from torch import nn
+
+        try:
+            value = eval(value, {"__builtins__": {}}, {"dict": dict, "nn": nn})  # as the zoo reads it
+        except Exception as error:  # any fault of the expression is the YAML's
+            raise ValueError(f"policy_kwargs {value!r} is not an expression of dict(...) and nn.*: {error}") from None
+    if not isinstance(value, dict):
+        raise ValueError(f"policy_kwargs must be a mapping or rl-zoo's 'dict(...)' string, got {value!r}")
+    return {k: _import_object(v) if k in _CLASS_KWARGS and isinstance(v, str) else v for k, v in value.items()}
 
 
 def _import_object(dotted: str):

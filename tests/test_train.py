@@ -545,6 +545,22 @@ def test_yaml_names_the_features_extractor(tmp_path, capsys):
     assert "cannot import 'agents.features.NoSuchThing': give it as package.module.Name" in capsys.readouterr().err
 
 
+def test_yaml_takes_rl_zoo_policy_kwargs_string(tmp_path, capsys):
+    """The form rl-zoo's Optuna search writes: one entry runs under both trainers."""
+    from torch import nn
+
+    hp = _tiny_hyperparams("ppo", policy_kwargs="dict(net_arch=dict(pi=[16], vf=[24]), activation_fn=nn.ReLU)")
+    run = train_from_argv(_args("ppo", tmp_path, _write_yaml(tmp_path / "zoo.yml", hp), 64))
+    policy = load_model(run / f"{ENV}.zip").policy
+    assert policy.activation_fn is nn.ReLU and policy.net_arch == {"pi": [16], "vf": [24]}
+    hp["policy_kwargs"] = "dict(net_arch=[16], activation_fn=nn.NoSuchLayer)"
+    with pytest.raises(SystemExit) as exc:
+        train_from_argv(_args("ppo", tmp_path, _write_yaml(tmp_path / "bad.yml", hp), 64))
+    assert exc.value.code == 2
+    assert "policy_kwargs 'dict(net_arch=[16], activation_fn=nn.NoSuchLayer)' is not an expression" in (
+        capsys.readouterr().err)
+
+
 @pytest.fixture(scope="module")
 def yaml_vs_flags(demos, tmp_path_factory):
     """A run whose YAML sets pretrain_epochs 3 and eval_episodes 2 while the command line says 1 and 1."""
