@@ -1129,3 +1129,59 @@ def test_the_expert_waits_for_the_vacuum_to_vent():
 def test_release_steps_is_checked():
     with pytest.raises(ValueError, match=r"release_steps must be an int in \[1, 50\] \(control steps\), got 0"):
         JengaTowerEnv(release_steps=0)
+
+
+def test_a_drop_ends_the_episode_and_costs_only_the_goal_it_misses():
+    """end_when_released: a block let go off its slot ends the episode once it rests; the step loses what
+    the steps left would, unless the goal is where it came to rest (HER's relabelling)."""
+    ends = {}
+    for end_when_released in (False, True):
+        env = gym.make("JengaPlace-v1", end_when_released=end_when_released)
+        obs, _ = env.reset(seed=3)
+        let_go = np.zeros(env.action_space.shape, dtype=np.float32)
+        let_go[-1] = -1.0
+        step, terminated, truncated = 0, False, False
+        while step < 39 and not (terminated or truncated):
+            obs, reward, terminated, truncated, info = env.step(let_go)
+            step += 1
+        ends[end_when_released] = (step, terminated, info["dropped"])
+        if end_when_released:
+            left = env.unwrapped.max_episode_steps - step
+            assert info["drop_steps_left"] == left and info["failure_steps_left"] == 0 and not info["is_success"]
+            assert reward == -1.0 - left
+            assert env.unwrapped.compute_reward(obs["achieved_goal"], obs["desired_goal"], info) == reward
+            assert env.unwrapped.compute_reward(obs["achieved_goal"], obs["achieved_goal"], info) == 0.0
+        env.close()
+    assert ends[True][1:] == (True, True) and ends[True][0] < 20
+    assert ends[False] == (39, False, False)  # without it the episode runs on
+
+
+def test_a_block_never_held_is_not_dropped():
+    """At the feeder the block rests out of the cup from the start: no drop until the cup has held it."""
+    env = gym.make("JengaPickAndPlace-v1", end_when_released=True)
+    env.reset(seed=0)
+    still = np.zeros(env.action_space.shape, dtype=np.float32)
+    still[-1] = -1.0
+    for _ in range(15):
+        _, _, terminated, truncated, info = env.step(still)
+        assert not (terminated or truncated or info["dropped"])
+    env.close()
+
+
+def test_the_expert_builds_the_same_episodes_when_a_release_ends_them():
+    results = {}
+    for end_when_released in (False, True):
+        for env_id, seeds in (("JengaPlace-v1", range(4)), ("JengaPickAndPlace-v1", range(2))):
+            env = gym.make(env_id, end_when_released=end_when_released)
+            expert = ScriptedExpert.for_env(env.unwrapped)
+            results[env_id, end_when_released] = [(r.success, r.steps)
+                                                   for r in (run_episode(expert, env, 200 + s, None) for s in seeds)]
+            env.close()
+    for env_id in ("JengaPlace-v1", "JengaPickAndPlace-v1"):
+        assert results[env_id, True] == results[env_id, False]
+        assert all(success for success, _ in results[env_id, True])
+
+
+def test_end_when_released_is_checked():
+    with pytest.raises(ValueError, match=r"end_when_released must be True or False, got 'yes'"):
+        JengaTowerEnv(end_when_released="yes")

@@ -137,7 +137,10 @@ class JengaTowerEnv(gym.Env):
     disturbed) also loses ``failure_penalty`` per control step left to the time limit. Every step
     of an unplaced block costs, so without it knocking the tower over is the quickest way out of
     the episode (PPO learns that on ``JengaPlaceDense-v0``, SAC + HER on ``JengaPlace-v0``; the
-    ``v1`` ids of the ladder set it to 1, and ``compute_reward`` then needs ``info``).
+    ``v1`` ids of the ladder set it to 1, and ``compute_reward`` then needs ``info``). With
+    ``end_when_released``, a drop ends the episode too, and loses the same per step left, but only
+    under a goal the block misses: a goal relabelled (by HER) to where it came to rest makes that step
+    a placement.
 
     ``info`` (of every step, and of the reset) holds the reward's terms, which add up to it:
 
@@ -149,11 +152,14 @@ class JengaTowerEnv(gym.Env):
     reward_reach     0                           ``-dense_reach_weight reach``
     reward_placed    0 when it counts, else -1   1 when it counts, else 0
     reward_failure   as in the dense column      ``-failure_penalty x
-                                                 info["failure_steps_left"]``
+                                                 (info["failure_steps_left"]
+                                                 + info["drop_steps_left"] x
+                                                 (0 when it counts, else 1))``
     ===============  ==========================  =================================
 
     ``info["failure_steps_left"]`` is the control steps left to the time limit on the step that
-    ends the episode in a failure, 0 on every other step.
+    ends the episode in a failure, ``info["drop_steps_left"]`` the same on the step that ends it in
+    a drop (``info["dropped"]``); each is 0 on every other step.
 
     Besides the placement's errors and the tower's state, ``info["completes_tower"]`` says whether the
     episode's last block is the tower's 54th (its end then includes the stand test).
@@ -187,7 +193,10 @@ class JengaTowerEnv(gym.Env):
     > 20 mm from its slot), or, with ``end_when_disturbed`` N > 0, the tower disturbed (a tower
     block > 5 mm from where it stood when the current block was picked) for N steps in a row:
     the current block cannot then count as placed, and in the project's recordings no tower
-    disturbed for 96 steps or more came back (``info["disturbed"]``).
+    disturbed for 96 steps or more came back (``info["disturbed"]``); or, with
+    ``end_when_released``, a drop: the current block, having been in the cup, out of it and settled
+    where it does not count (``info["dropped"]``). The cup could pick it up again; the episode does not
+    wait for that, so that each episode is one carry and one release.
     **Truncation**: after ``steps_per_block x blocks_per_episode`` steps
     (``gym.make``'s own ``max_episode_steps`` adds a TimeLimit, which can only shorten that).
 
@@ -223,6 +232,8 @@ class JengaTowerEnv(gym.Env):
     end_when_disturbed     end the episode (a failure) once the tower has stayed disturbed
                            for this many control steps; default 0: never (it runs to its
                            time limit, as before)
+    end_when_released      end the episode once the current block, having been in the cup,
+                           is out of it and settled without counting (a drop); default False
     release_steps          control steps the vacuum takes to vent, in [1, 50]: a held block
                            is let go once the suction command has been off this many steps
                            in a row; default 1 (at the first)
@@ -264,6 +275,7 @@ class JengaTowerEnv(gym.Env):
         dense_reach_weight: float = 0.5,
         failure_penalty: float = 0.0,
         end_when_disturbed: int = 0,
+        end_when_released: bool = False,
         release_steps: int = 1,
         obs_mode: str = "state",
         cameras: tuple[str | CameraConfig | dict[str, Any], ...] = ("scene",),
@@ -282,7 +294,8 @@ class JengaTowerEnv(gym.Env):
             reward_type=reward_type, render_mode=render_mode, steps_per_block=steps_per_block,
             render_size=render_size, start_held=start_held, dense_yaw_weight=dense_yaw_weight,
             dense_reach_weight=dense_reach_weight, failure_penalty=failure_penalty,
-            end_when_disturbed=end_when_disturbed, release_steps=release_steps, obs_mode=obs_mode)
+            end_when_disturbed=end_when_disturbed, end_when_released=end_when_released, release_steps=release_steps,
+            obs_mode=obs_mode)
         self.action_mode = action_mode
         self.blocks_per_episode = int(blocks_per_episode)
         self.start_layers = start_layers
@@ -307,9 +320,10 @@ class JengaTowerEnv(gym.Env):
         self.goal_pose = GoalPose(self.arm)
         self.controller = make_controller(action_mode, self.arm, self.goal_pose)
         self.end_when_disturbed = int(end_when_disturbed)
+        self.end_when_released = bool(end_when_released)
         self.task = PlacementTask(self.layout, self.criteria, self.blocks_per_episode, reward_type,
                                   self.dense_yaw_weight, self.dense_reach_weight, self.end_when_disturbed,
-                                  self.failure_penalty)
+                                  self.failure_penalty, self.end_when_released)
         self.obs_mode = obs_mode
         self._images = dict(zip(("rgb", "depth"), _IMAGES[obs_mode], strict=True))
         self.cameras = _cameras(cameras) if obs_mode != "state" else ()
@@ -383,9 +397,11 @@ class JengaTowerEnv(gym.Env):
         self.scene.step(q_goal, bool(action[-1] > 0.0))
         self._steps += 1
         judged = self._read_and_judge()
-        terminated, failure_steps_left = False, 0
+        terminated, failure_steps_left, drop_steps_left = False, 0, 0
         if judged["collapsed"] or judged["disturbed"]:
             terminated, failure_steps_left = True, self.max_episode_steps - self._steps
+        elif judged["dropped"]:
+            terminated, drop_steps_left = True, self.max_episode_steps - self._steps
         elif judged["placed"]:
             self.scene.add_to_tower(self.task.block)
             if not self.task.count_placement(judged["errors"]):
@@ -398,7 +414,7 @@ class JengaTowerEnv(gym.Env):
                     self.task.tower_stood = self._stand_test()
         truncated = not terminated and self._steps >= self.max_episode_steps
         obs = self._observation(judged["block_settled"])
-        info = self._info(judged, failure_steps_left)
+        info = self._info(judged, failure_steps_left, drop_steps_left)
         reward = self._add_reward_terms(obs, info)
         if self.render_mode == "human":
             self.render()
@@ -465,10 +481,11 @@ class JengaTowerEnv(gym.Env):
         self._state.block_positions, self._state.block_quaternions = after, quats
         return self.task.tower_stands(before, after)
 
-    def _info(self, judged: dict[str, Any], failure_steps_left: int = 0) -> dict[str, Any]:
+    def _info(self, judged: dict[str, Any], failure_steps_left: int = 0, drop_steps_left: int = 0) -> dict[str, Any]:
         info = self.task.info(judged, self._state)
         info["sim_time"] = self.scene.sim_time
         info["failure_steps_left"] = failure_steps_left
+        info["drop_steps_left"] = drop_steps_left
         return info
 
     def _observation(self, settled: bool) -> dict[str, np.ndarray]:
@@ -517,6 +534,8 @@ def _checked_arguments(layout: TowerLayout, **kw: Any) -> dict[str, Any]:
     if not is_int_in(kw["end_when_disturbed"], 0, 100_000):
         raise ValueError(f"end_when_disturbed must be an int in [0, 100000] (control steps; 0: never), got "
                          f"{kw['end_when_disturbed']!r}")
+    if not isinstance(kw["end_when_released"], bool):
+        raise ValueError(f"end_when_released must be True or False, got {kw['end_when_released']!r}")
     if not is_int_in(kw["release_steps"], 1, 50):
         raise ValueError(f"release_steps must be an int in [1, 50] (control steps), got {kw['release_steps']!r}")
     size = kw["render_size"]

@@ -35,12 +35,15 @@ class PlacementTask:
     :param dense_reach_weight: dense reward lost per m of reach
     :param end_when_disturbed: control steps of a disturbed tower that end the episode (0: never)
     :param failure_penalty: reward lost per control step left when the episode fails
+    :param end_when_released: end the episode once the current block, having been in the cup, is out of
+        it and settled without counting (a drop)
     """
 
     def __init__(self, layout: TowerLayout, criteria: SuccessCriteria, blocks_per_episode: int,
                  reward_type: str = "sparse", dense_yaw_weight: float = 0.01, dense_reach_weight: float = 0.5,
-                 end_when_disturbed: int = 0, failure_penalty: float = 0.0):
+                 end_when_disturbed: int = 0, failure_penalty: float = 0.0, end_when_released: bool = False):
         self.layout = layout
+        self.end_when_released = end_when_released
         self.end_when_disturbed = end_when_disturbed
         self.criteria = criteria
         self.blocks_per_episode = blocks_per_episode
@@ -83,6 +86,7 @@ class PlacementTask:
         self.reference = positions[:block].copy()
         self.unheld_steps = 0
         self.disturbed_steps = 0
+        self.was_held = False  # whether the block has been in the cup since it was presented
 
     def count_placement(self, errors: dict[str, float]) -> bool:
         """The current block is placed in its slot. :return: whether that was the episode's last"""
@@ -98,7 +102,9 @@ class PlacementTask:
     # -- judging ----------------------------------------------------------------------------
     def observe(self, state: SceneState) -> None:
         """Count the control steps the current block has been out of the cup."""
-        self.unheld_steps = 0 if state.held == self.block else self.unheld_steps + 1
+        held = state.held == self.block
+        self.unheld_steps = 0 if held else self.unheld_steps + 1
+        self.was_held = self.was_held or held
 
     def judge(self, state: SceneState) -> dict[str, Any]:
         """Placement of the current block and the state of the tower, per the success definition."""
@@ -126,6 +132,7 @@ class PlacementTask:
             reach = float(np.linalg.norm(top - state.tool_position))
         return {
             "placed": within and settled,
+            "dropped": self.end_when_released and self.was_held and settled and not within,
             "block_settled": settled,
             "collapsed": drift > c.collapse_distance or disturbance > c.collapse_distance,
             "disturbed": bool(self.end_when_disturbed) and self.disturbed_steps >= self.end_when_disturbed,
@@ -164,6 +171,7 @@ class PlacementTask:
             "tower_drift": judged["tower_drift"],
             "collapsed": bool(judged["collapsed"]),
             "disturbed": bool(judged["disturbed"]),
+            "dropped": bool(judged["dropped"]),
             "tower_stood": self.tower_stood,
             "start_layers": self.layers_at_start,
             "completes_tower": self.completes_tower,
@@ -189,8 +197,15 @@ class PlacementTask:
         # A goal asking for a settled block needs one; a relabelled goal of a held block does not.
         settled = (achieved_goal[..., 5] >= 0.5) | (desired_goal[..., 5] < 0.5)
         counts = (self.criteria.within(xy, z, yaw) & settled).astype(np.float64)
-        failure = (-self.failure_penalty * _info_field(info, "failure_steps_left", np.shape(xy))
-                   if self.failure_penalty else np.zeros_like(counts))
+        if self.failure_penalty:
+            # A drop fails only the goal it misses: HER's goal relabelled to where the block came to rest
+            # makes the same step a placement.
+            steps_left = _info_field(info, "failure_steps_left", np.shape(xy))
+            if self.end_when_released:
+                steps_left = steps_left + _info_field(info, "drop_steps_left", np.shape(xy)) * (1.0 - counts)
+            failure = -self.failure_penalty * steps_left
+        else:
+            failure = np.zeros_like(counts)
         if self.reward_type == "sparse":
             zero = np.zeros_like(counts)
             return {"reward_distance": zero, "reward_yaw": zero, "reward_reach": zero, "reward_placed": counts - 1.0,
