@@ -23,7 +23,8 @@ JengaTower-v0:
 
 # The task ladder's from-scratch SAC + HER baseline on JengaPlace (the block starts in the cup above its
 # slot), with tqc.yml's ladder settings. Its 30-minute budget: 45 000 steps, at the 25 steps per second
-# measured here (two runs at once). On v1 a failure costs 1 per step left, which compute_reward reads from
+# measured here on v0 (two runs at once; on v1, beside a PPO run's three processes, 36-40 min:
+# results/sweeps/sac_place_v1). On v1 a failure costs 1 per step left, which compute_reward reads from
 # the infos: HER copies them. (The runs of results/sweeps/sac_place were on v0: sac_v0.yml there.)
 JengaPlace-v1:
   n_timesteps: 45000
