@@ -29,8 +29,8 @@ from stable_baselines3.her.her_replay_buffer import HerReplayBuffer
 
 from agents.dataset import as_episodes, to_transitions
 
-__all__ = ["fill_replay_buffer", "demo_labels", "pretrain_policy", "BehaviourCloning", "clone_actions",
-           "reinitialise_actor"]
+__all__ = ["fill_replay_buffer", "demo_labels", "auxiliary_labels", "pretrain_policy", "BehaviourCloning",
+           "clone_actions", "reinitialise_actor"]
 
 
 # -- replay buffer -------------------------------------------------------------------------------
@@ -99,6 +99,18 @@ def demo_labels(data: dict[str, Any]) -> np.ndarray:
     return data["action"] if labels is None else np.asarray(labels, dtype=np.float32)
 
 
+def auxiliary_labels(model, demos) -> np.ndarray | None:
+    """The targets of the actor's auxiliary head (its features extractor's ``auxiliary_targets`` of each
+    transition's state observation, in :func:`agents.dataset.to_transitions` order), or None when the extractor
+    has none. ``demos`` must be the episodes as recorded (``obs_mode="state+rgbd"``), before
+    :func:`agents.dataset.fit_observations` cuts the state away."""
+    actor = getattr(model.policy, "actor", None)
+    targets = getattr(type(getattr(actor, "features_extractor", None)), "auxiliary_targets", None)
+    if targets is None:
+        return None
+    return np.concatenate([targets(ep.observations["observation"][:-1]) for ep in as_episodes(demos)])
+
+
 def pretrain_policy(model, demos, epochs: int = 10, batch_size: int = 256, learning_rate: float = 1e-3,
                     normalizer=None, seed: int = 0, root: str | os.PathLike | None = None,
                     exploration_std: float | None = 0.1) -> list[float]:
@@ -132,10 +144,13 @@ class BehaviourCloning:
     :param observations: dict of (N, ...) arrays, as the model's observation space
     :param actions: (N, A) demonstrated actions
     :param exploration_std: see above; None leaves the standard deviation alone
+    :param auxiliary: (N, K) targets of the features extractor's auxiliary head (``auxiliary_size`` outputs,
+        its forward's estimate kept as ``last_auxiliary``, its loss weighed by ``auxiliary_weight``, as
+        :class:`agents.pixels.PixelFeatures` has), fitted by MSE beside the actions; None: no auxiliary loss
     """
 
     def __init__(self, model, observations: dict[str, np.ndarray], actions: np.ndarray,
-                 exploration_std: float | None = 0.1):
+                 exploration_std: float | None = 0.1, auxiliary: np.ndarray | None = None):
         policy = model.policy
         self.actor = getattr(policy, "actor", None)
         if self.actor is None:
@@ -152,6 +167,16 @@ class BehaviourCloning:
         self.log_std_target = math.log(exploration_std) if self.stochastic else None
         self._deterministic = ({"deterministic": True}
                                if "deterministic" in inspect.signature(self.actor.forward).parameters else {})
+        self.auxiliary = None
+        if auxiliary is not None:
+            size = getattr(self.actor.features_extractor, "auxiliary_size", None)
+            if size is None:
+                raise TypeError(f"auxiliary targets need a features extractor with an auxiliary head, the actor's is "
+                                f"{type(self.actor.features_extractor).__name__}")
+            self.auxiliary = np.asarray(auxiliary, dtype=np.float32)
+            if self.auxiliary.shape != (len(self.targets), size):
+                raise ValueError(f"auxiliary targets of shape {self.auxiliary.shape} do not fit {len(self.targets)} "
+                                 f"actions and the head's {size} outputs")
 
     def __len__(self) -> int:
         return len(self.targets)
@@ -162,7 +187,7 @@ class BehaviourCloning:
         target = th.as_tensor(self.targets[idx], device=self.policy.device)
         if not self.stochastic:
             action_loss = F.mse_loss(self.actor(obs_t, **self._deterministic), target)
-            return action_loss, action_loss
+            return action_loss + self._auxiliary_loss(idx), action_loss
         members = getattr(self.actor, "member_dist_params", None)
         if members is not None:  # an ensemble (agents.ensemble): every head fits the labels on its own
             mean, log_std = members(obs_t)
@@ -170,7 +195,16 @@ class BehaviourCloning:
         else:
             mean, log_std, _ = self.actor.get_action_dist_params(obs_t)
         action_loss = F.mse_loss(th.tanh(mean), target)
-        return action_loss + 0.1 * F.mse_loss(log_std, th.full_like(log_std, self.log_std_target)), action_loss
+        std_loss = 0.1 * F.mse_loss(log_std, th.full_like(log_std, self.log_std_target))
+        return action_loss + std_loss + self._auxiliary_loss(idx), action_loss
+
+    def _auxiliary_loss(self, idx: np.ndarray):
+        """MSE of the auxiliary head's estimate in the forward just taken (0 without auxiliary targets)."""
+        if self.auxiliary is None:
+            return 0.0
+        extractor = self.actor.features_extractor
+        target = th.as_tensor(self.auxiliary[idx], device=self.policy.device)
+        return getattr(extractor, "auxiliary_weight", 1.0) * F.mse_loss(extractor.last_auxiliary, target)
 
     def step(self, optimizer, idx: np.ndarray) -> float:
         """One gradient step of ``optimizer`` on the pairs ``idx``; :return: their action MSE"""
@@ -198,9 +232,9 @@ def reinitialise_actor(model, seed: int) -> None:
 
 def clone_actions(model, observations: dict[str, np.ndarray], actions: np.ndarray, epochs: int = 10,
                   batch_size: int = 256, learning_rate: float = 1e-3, seed: int = 0,
-                  exploration_std: float | None = 0.1) -> list[float]:
+                  exploration_std: float | None = 0.1, auxiliary: np.ndarray | None = None) -> list[float]:
     """Fit the actor of an off-policy SB3 model to (observation, action) pairs
-    (:class:`BehaviourCloning`), with a fresh Adam optimiser.
+    (:class:`BehaviourCloning`, with its ``auxiliary`` targets), with a fresh Adam optimiser.
 
     The learning rate steps down to 1/3 after half the epochs and to 1/10 after three quarters:
     the last millimetres of a placement are small differences of action that a large step keeps
@@ -208,7 +242,7 @@ def clone_actions(model, observations: dict[str, np.ndarray], actions: np.ndarra
 
     :return: mean action MSE of each epoch
     """
-    cloning = BehaviourCloning(model, observations, actions, exploration_std)
+    cloning = BehaviourCloning(model, observations, actions, exploration_std, auxiliary)
     optimizer = th.optim.Adam(cloning.actor.parameters(), lr=learning_rate)
     rng = np.random.default_rng(seed)
     n = len(cloning)

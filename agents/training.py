@@ -557,10 +557,13 @@ class Experiment:
         start = time.perf_counter()
         demos = load_or_record_demos(config.demos, config.env_kwargs, config.ray_address, progress=config.progress,
                                      expert_settings=config.expert_settings)
+        from agents.cloning import auxiliary_labels
+
+        auxiliary = None if config.resume else auxiliary_labels(self.model, demos)  # from the state, before the cut
         demos = fit_observations(demos, self.model.observation_space)  # a camera policy's, recorded with the state
         data = to_transitions(demos)  # once, for the cloning and the anchor
         if not config.resume:
-            self._seed_and_clone(demos, data)
+            self._seed_and_clone(demos, data, auxiliary)
         if config.dagger.rounds:
             self._pool = list(demos)
         callbacks = [self._anchor(data)] if config.anchored else []
@@ -570,9 +573,10 @@ class Experiment:
                         "what": "recording (if the dataset was missing), replay-buffer seeding and cloning"})
         return callbacks
 
-    def _seed_and_clone(self, demos: list, data: dict) -> None:
+    def _seed_and_clone(self, demos: list, data: dict, auxiliary=None) -> None:
         """Seed the replay buffer with the demonstrations and behaviour-clone the actor on their
-        transitions ``data`` (:func:`agents.dataset.to_transitions`)."""
+        transitions ``data`` (:func:`agents.dataset.to_transitions`), and its auxiliary head, if it has one,
+        on ``auxiliary`` (:func:`agents.cloning.auxiliary_labels`)."""
         from agents.cloning import clone_actions, demo_labels, fill_replay_buffer  # torch, SB3 buffers
 
         if self.config.algo in OFF_POLICY and self.config.n_timesteps > 0:  # a clone-only run never samples it
@@ -581,7 +585,7 @@ class Experiment:
         epochs = self.config.pretrain_epochs
         if epochs > 0:
             losses = clone_actions(self.model, data["observation"], demo_labels(data), epochs=epochs,
-                                   seed=self.config.seed)
+                                   seed=self.config.seed, auxiliary=auxiliary)
             print(f"policy pretrained for {epochs} epochs (loss {losses[0]:.4f} -> {losses[-1]:.4f})", flush=True)
 
     def _anchor(self, data: dict):
