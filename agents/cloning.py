@@ -18,6 +18,7 @@ from __future__ import annotations
 import inspect
 import math
 import os
+import sys
 import warnings
 from typing import Any
 
@@ -26,6 +27,7 @@ import torch as th
 import torch.nn.functional as F
 from stable_baselines3.common.buffers import DictReplayBuffer
 from stable_baselines3.her.her_replay_buffer import HerReplayBuffer
+from tqdm import tqdm
 
 from agents.dataset import as_episodes, to_transitions
 
@@ -232,9 +234,11 @@ def reinitialise_actor(model, seed: int) -> None:
 
 def clone_actions(model, observations: dict[str, np.ndarray], actions: np.ndarray, epochs: int = 10,
                   batch_size: int = 256, learning_rate: float = 1e-3, seed: int = 0,
-                  exploration_std: float | None = 0.1, auxiliary: np.ndarray | None = None) -> list[float]:
+                  exploration_std: float | None = 0.1, auxiliary: np.ndarray | None = None,
+                  progress: bool = False) -> list[float]:
     """Fit the actor of an off-policy SB3 model to (observation, action) pairs
-    (:class:`BehaviourCloning`, with its ``auxiliary`` targets), with a fresh Adam optimiser.
+    (:class:`BehaviourCloning`, with its ``auxiliary`` targets), with a fresh Adam optimiser; with
+    ``progress``, a bar of the epochs and their loss on stderr (a camera policy's cloning takes most of an hour).
 
     The learning rate steps down to 1/3 after half the epochs and to 1/10 after three quarters:
     the last millimetres of a placement are small differences of action that a large step keeps
@@ -248,6 +252,7 @@ def clone_actions(model, observations: dict[str, np.ndarray], actions: np.ndarra
     n = len(cloning)
     losses = []
     model.policy.set_training_mode(True)
+    bar = tqdm(total=epochs, desc="cloning", unit="epoch", disable=not progress, file=sys.stderr, dynamic_ncols=True)
     try:
         for epoch in range(epochs):
             scale = 1.0 if epoch < epochs // 2 else 1 / 3 if epoch < 3 * epochs // 4 else 0.1
@@ -258,7 +263,10 @@ def clone_actions(model, observations: dict[str, np.ndarray], actions: np.ndarra
                 idx = order[start:start + batch_size]
                 total += cloning.step(optimizer, idx) * len(idx)
             losses.append(total / n)
+            bar.set_postfix(loss=f"{losses[-1]:.4f}")
+            bar.update()
     finally:
+        bar.close()
         model.policy.set_training_mode(False)
     if getattr(model, "actor_target", None) is not None:
         model.actor_target.load_state_dict(cloning.actor.state_dict())

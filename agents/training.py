@@ -585,7 +585,7 @@ class Experiment:
         epochs = self.config.pretrain_epochs
         if epochs > 0:
             losses = clone_actions(self.model, data["observation"], demo_labels(data), epochs=epochs,
-                                   seed=self.config.seed, auxiliary=auxiliary)
+                                   seed=self.config.seed, auxiliary=auxiliary, progress=self.config.progress)
             print(f"policy pretrained for {epochs} epochs (loss {losses[0]:.4f} -> {losses[-1]:.4f})", flush=True)
 
     def _anchor(self, data: dict):

@@ -1,11 +1,15 @@
 # A policy from pixels: SAC's actor cloned from the scripted expert's noisy (DART) single-block
 # demonstrations, seeing only what obs_mode "rgbd" gives it: the scene camera and the wrist camera
-# (RGB and depth, 64 x 64 each) and the arm's proprioception (joint angles and speeds, the servo goal, the
-# tool pose and the suction), no block, slot or tower field. SB3's CombinedExtractor gives each image its
-# NatureCNN. The expert reads the state, so the demonstrations are recorded with obs_mode "state+rgbd"
-# and cut to what the policy sees (agents.dataset.fit_observations). 64 px rather than 84: a batch of 256
-# clones in 0.32 s against 0.95 s on one core here. No online steps; evaluated on 200 single blocks from
-# random start layers (0-17).
+# (RGB and depth, 64 x 64 each, 64 rather than 84 for the CPU), the arm's proprioception (joint angles and
+# speeds, the servo goal, the tool pose and the suction) and the goal (the slot), no block or tower field.
+# agents.pixels.PixelFeatures reads each camera's RGB-D as keypoints (a small CNN and a spatial softmax) and
+# estimates the block's place with an auxiliary head, fitted (weight 10) to the state the demonstrations
+# were recorded with. The expert reads the state, so they are recorded with obs_mode "state+rgbd" and cut
+# to what the policy sees (agents.dataset.fit_observations). Its grasp heading is the continuous one, and it
+# goes on down to the block within 8 deg of it (3 by default): where the default expert's choice flips with a
+# few degrees of the block's heading (rise and turn, or press down), a clone that sees the heading only to
+# a degree or two averages the two and hovers over the feeder. Both experts place 60/60 single blocks.
+# No online steps; evaluated on 200 single blocks from random start layers (0-17).
 JengaTower-v0:
   n_timesteps: 0
   env_kwargs:
@@ -18,10 +22,12 @@ JengaTower-v0:
       - {name: scene, width: 64, height: 64}
       - {name: wrist, width: 64, height: 64}
   demos:
-    - {path: out/demos/dart_pixels_single, episodes: 200, noise: 0.5, suction_flip: 0.02, seed: 300000,
+    - {path: out/demos/dart_pixels_continuous400, episodes: 400, noise: 0.5, suction_flip: 0.02, seed: 300000,
        env_kwargs: {obs_mode: state+rgbd}}
-  pretrain_epochs: 30
+  expert: {grasp: continuous, pick_yaw: 0.1396}  # rad: 8 deg
+  pretrain_epochs: 20
   eval_episodes: 200
   buffer_size: 1000  # no RL steps: the replay buffer is never filled
   batch_size: 256
-  policy_kwargs: {net_arch: [256, 256]}
+  policy_kwargs: {net_arch: [256, 256], features_extractor_class: agents.pixels.PixelFeatures,
+                  features_extractor_kwargs: {auxiliary_weight: 10}}
