@@ -903,7 +903,7 @@ def test_the_yaml_expert_entry_records_the_demos_and_labels_the_dagger_rounds(tm
     assert exc.value.code == 2 and "unknown expert setting(s) ['grip']" in capsys.readouterr().err
 
 
-def test_a_camera_policy_clones_demonstrations_recorded_with_the_state(tmp_path, capsys):
+def test_a_camera_policy_clones_demonstrations_recorded_with_the_state(tmp_path, capsys, monkeypatch):
     # The expert reads the state, so a camera policy's demonstrations are recorded with obs_mode
     # "state+rgbd"; the image-only model sees the proprioception and the images of them.
     camera = [{"name": "scene", "width": 40, "height": 40}]  # NatureCNN's smallest input is 36 px
@@ -917,6 +917,24 @@ def test_a_camera_policy_clones_demonstrations_recorded_with_the_state(tmp_path,
     model = load_model(run / f"{ENV}.zip")
     assert model.observation_space["observation"].shape == (27,)
     assert set(model.policy.actor.features_extractor.extractors) >= {"scene_rgb", "scene_depth"}
+    # The camera policy's own feature map: train.py fits its auxiliary head to the state the demonstrations kept.
+    import agents.cloning
+    from agents.dataset import load_demos
+    from agents.pixels import auxiliary_targets
+
+    seen = []
+    real_clone = agents.cloning.clone_actions
+
+    def clone_and_keep(*args, auxiliary=None, **kwargs):
+        seen.append(auxiliary)
+        return real_clone(*args, auxiliary=auxiliary, **kwargs)
+
+    monkeypatch.setattr(agents.cloning, "clone_actions", clone_and_keep)
+    hp["policy_kwargs"] = {"net_arch": [32, 32], "features_extractor_class": "agents.pixels.PixelFeatures"}
+    run = train_from_argv(_args("sac", tmp_path / "keypoints", _write_yaml(tmp_path / "keypoints.yml", hp), 0))
+    assert type(load_model(run / f"{ENV}.zip").policy.actor.features_extractor).__name__ == "PixelFeatures"
+    state = load_demos(demos["path"])[0].observations["observation"][:-1]
+    np.testing.assert_array_equal(seen[0], auxiliary_targets(state))
     # The expert cannot record in the image-only mode, and state demonstrations lack the images.
     for name, env_kwargs, message in (
             ("image_only", {}, "the scripted expert reads the state observation (73 values), this one has 27"),
