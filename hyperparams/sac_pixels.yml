@@ -6,10 +6,14 @@
 # estimates the block's place with an auxiliary head, fitted (weight 10) to the state the demonstrations
 # were recorded with. The expert reads the state, so they are recorded with obs_mode "state+rgbd" and cut
 # to what the policy sees (agents.dataset.fit_observations). Its grasp heading is the continuous one, and it
-# goes on down to the block within 8 deg of it (3 by default): where the default expert's choice flips with a
-# few degrees of the block's heading (rise and turn, or press down), a clone that sees the heading only to
-# a degree or two averages the two and hovers over the feeder. Both experts place 60/60 single blocks.
-# No online steps; evaluated on 200 single blocks from random start layers (0-17).
+# goes on down to the block within 8 deg of it (3 by default) and to the slot within 6 deg and 6 mm (2 deg,
+# 4 mm): where the default expert's choice flips with a degree or two of heading (rise and turn, or go on
+# down), a clone that sees the heading only that well averages the two and hovers, over the feeder block
+# (results/experiments/pixels_pilot_default_expert) or 12 mm over the slot (results/sweeps/sac_pixels_place2).
+# Each of the three experts places 60/60.
+# No online steps; evaluated on 200 single blocks from random start layers (0-17). Not solved yet: this entry,
+# over 2 seeds, places SEED_SHORT, the clone hovering over the slot where the expert goes on down
+# (results/sweeps/sac_pixels; docs/cameras.md).
 JengaTower-v0:
   n_timesteps: 0
   env_kwargs:
@@ -22,10 +26,10 @@ JengaTower-v0:
       - {name: scene, width: 64, height: 64}
       - {name: wrist, width: 64, height: 64}
   demos:
-    - {path: out/demos/dart_pixels_continuous400, episodes: 400, noise: 0.5, suction_flip: 0.02, seed: 300000,
+    - {path: out/demos/dart_pixels_place6, episodes: 400, noise: 0.5, suction_flip: 0.02, seed: 300000,
        env_kwargs: {obs_mode: state+rgbd}}
-  expert: {grasp: continuous, pick_yaw: 0.1396}  # rad: 8 deg
-  pretrain_epochs: 20
+  expert: {grasp: continuous, pick_yaw: 0.1396, place_yaw: 0.1047, place_xy: 0.006}  # rad, m: 8 deg, 6 deg, 6 mm
+  pretrain_epochs: 16
   eval_episodes: 200
   buffer_size: 1000  # no RL steps: the replay buffer is never filled
   batch_size: 256
