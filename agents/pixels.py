@@ -3,7 +3,8 @@
 In an image-only ``obs_mode`` the policy sees the arm and the goal (the slot to fill), not the block: where the
 block lies at the feeder (+-10 mm, +-15 deg) and where it sits in the cup must come from the images, to within
 the 5 mm and 5 deg a placement allows. SB3's ``CombinedExtractor`` (a NatureCNN of 512 features per image, the
-state in raw metres beside them) cloned 2% of single blocks here from 200 demonstrations. This one is built
+vectors, ``achieved_goal`` included, in raw metres beside them) cloned 2% of single blocks here from 200
+demonstrations. This one is built
 for locating things in an image from few demonstrations:
 
 - each camera's RGB and depth are stacked (4 channels) into one small CNN whose last layer is read by a
@@ -30,7 +31,7 @@ from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
 from torch import nn
 
 from agents.features import COARSE_SCALES
-from jenga_gym.envs.observation import OBSERVATION_SLICES, PROPRIOCEPTION_FIELDS, PROPRIOCEPTION_SIZE
+from jenga_gym.envs.observation import OBS_SIZE, OBSERVATION_SLICES, PROPRIOCEPTION_FIELDS, PROPRIOCEPTION_SIZE
 
 __all__ = ["PixelFeatures", "auxiliary_targets", "AUXILIARY_FIELDS"]
 
@@ -52,9 +53,9 @@ def auxiliary_targets(state: np.ndarray) -> np.ndarray:
     """The auxiliary head's targets for full state observations ``state`` (..., 73): :data:`AUXILIARY_FIELDS`,
     scaled, side by side (float32)."""
     state = np.asarray(state, dtype=np.float32)
-    if state.shape[-1] != OBSERVATION_SLICES["tower_top"].stop:
-        raise ValueError(f"auxiliary targets need the full state observation ({OBSERVATION_SLICES['tower_top'].stop} "
-                         f"values; record with obs_mode 'state+rgbd'), got {state.shape[-1]} values")
+    if state.shape[-1] != OBS_SIZE:
+        raise ValueError(f"auxiliary targets need the full state observation ({OBS_SIZE} values; record with "
+                         f"obs_mode 'state+rgbd'), got {state.shape[-1]} values")
     parts = []
     for name, scale in AUXILIARY_FIELDS:
         value = state[..., OBSERVATION_SLICES[name]]

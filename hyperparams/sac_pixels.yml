@@ -12,7 +12,7 @@
 # (results/experiments/pixels_pilot_default_expert) or 12 mm over the slot (results/sweeps/sac_pixels_place2).
 # Each of the three experts places 60/60.
 # No online steps; evaluated on 200 single blocks from random start layers (0-17). Not solved yet: this entry,
-# over 2 seeds, places SEED_SHORT, the clone hovering over the slot where the expert goes on down
+# over 2 seeds, places 0 of 200 blocks on each, the clone hovering over the slot where the expert goes on down
 # (results/sweeps/sac_pixels; docs/cameras.md).
 JengaTower-v0:
   n_timesteps: 0

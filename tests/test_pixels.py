@@ -7,11 +7,11 @@ import torch as th
 from stable_baselines3 import SAC
 
 import jenga_gym  # noqa: F401  (registers the env)
-from agents.cloning import BehaviourCloning, auxiliary_labels, clone_actions
+from agents.cloning import BehaviourCloning, auxiliary_labels, clone_actions, demo_labels
 from agents.dataset import fit_observations
 from agents.pixels import AUXILIARY_SIZE, PixelFeatures, _random_shift, auxiliary_targets
 from agents.recording import record_demos
-from jenga_gym.envs.jenga_tower import OBSERVATION_SLICES, obs_field
+from jenga_gym.envs.jenga_tower import OBSERVATION_SLICES
 
 CAMERAS = [{"name": "scene", "width": 40, "height": 40}, {"name": "wrist", "width": 40, "height": 40}]
 ENV_KW = {"blocks_per_episode": 1, "start_layers": 3, "cameras": CAMERAS, "camera_renderer": "tiny"}
@@ -98,12 +98,11 @@ def test_cloning_fits_the_auxiliary_head_to_the_recorded_state(recorded):
     assert labels.shape == (steps, AUXILIARY_SIZE)
     first = episodes[0].observations["observation"][0]
     np.testing.assert_allclose(labels[0], auxiliary_targets(first))
-    assert obs_field(first, "suction_on_held").shape == (2,)
     # Cut to what the policy sees; the head learns the block's place from the images.
     from agents.dataset import to_transitions
 
     data = to_transitions(fit_observations(episodes, model.observation_space))
-    actions = data["info"]["expert_action"] if "expert_action" in data["info"] else data["action"]
+    actions = demo_labels(data)
     cloning = BehaviourCloning(model, data["observation"], actions, auxiliary=labels)
     idx = np.arange(len(cloning))
 
