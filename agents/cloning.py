@@ -206,7 +206,7 @@ class BehaviourCloning:
             return 0.0
         extractor = self.actor.features_extractor
         target = th.as_tensor(self.auxiliary[idx], device=self.policy.device)
-        return getattr(extractor, "auxiliary_weight", 1.0) * F.mse_loss(extractor.last_auxiliary, target)
+        return extractor.auxiliary_weight * F.mse_loss(extractor.last_auxiliary, target)
 
     def step(self, optimizer, idx: np.ndarray) -> float:
         """One gradient step of ``optimizer`` on the pairs ``idx``; :return: their action MSE"""

@@ -137,7 +137,7 @@ class PixelFeatures(BaseFeaturesExtractor):
             scale[OBSERVATION_SLICES[name]] = COARSE_SCALES[name]
         self.register_buffer("proprioception_scale", scale)
         self.register_buffer("goal_scale", th.tensor([0.3, 0.3, 0.3] + [1.0] * (n_goal - 3)))
-        n_seen = 2 * keypoints * len(cameras) + PROPRIOCEPTION_SIZE + n_goal + 3
+        n_seen = features_dim - AUXILIARY_SIZE  # what the head reads: everything but its own estimate
         self.auxiliary_head = nn.Sequential(nn.Linear(n_seen, 128), nn.ReLU(), nn.Linear(128, AUXILIARY_SIZE))
         self.auxiliary_size, self.auxiliary_weight = AUXILIARY_SIZE, float(auxiliary_weight)
         self.last_auxiliary: th.Tensor | None = None  # the last forward's estimate, for the cloning loss

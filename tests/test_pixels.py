@@ -80,15 +80,18 @@ def test_the_random_shift_moves_each_image_by_at_most_its_bound():
 
 def test_the_feature_map_refuses_observations_it_cannot_read():
     state_env = gym.make("JengaTower-v0", obs_mode="state+rgbd", **ENV_KW)
+    rgb_env = gym.make("JengaTower-v0", obs_mode="rgb", **ENV_KW)
     with pytest.raises(ValueError, match="proprioception"):
         PixelFeatures(state_env.observation_space)
     with pytest.raises(ValueError, match="shift must be an integer number of pixels in \\[0, 8\\], got 9"):
-        PixelFeatures(gym.make("JengaTower-v0", obs_mode="rgb", **ENV_KW).observation_space, shift=9)
+        PixelFeatures(rgb_env.observation_space, shift=9)
     with pytest.raises(ValueError, match="auxiliary_weight must be a number in \\[0, 100\\], got -1"):
-        PixelFeatures(gym.make("JengaTower-v0", obs_mode="rgb", **ENV_KW).observation_space, auxiliary_weight=-1)
+        PixelFeatures(rgb_env.observation_space, auxiliary_weight=-1)
+    no_camera_env = gym.make("JengaTower-v0")
     with pytest.raises(ValueError, match="needs camera images"):
-        PixelFeatures(gym.make("JengaTower-v0").observation_space)
-    state_env.close()
+        PixelFeatures(no_camera_env.observation_space)
+    for env in (state_env, rgb_env, no_camera_env):
+        env.close()
 
 
 def test_cloning_fits_the_auxiliary_head_to_the_recorded_state(recorded):
