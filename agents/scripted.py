@@ -78,6 +78,12 @@ class ExpertSettings:
     :param grasp: how the grasp heading is chosen (:meth:`ScriptedExpert._grasp_offset`): ``"balanced"``
         (the default, behind every result so far) or ``"continuous"`` (the same balance, never flipped by the
         feeder's jitter; what a policy cloned in joint mode can copy)
+    :param descent: what a tool on its way down (to a block or to a slot) does when it is off line:
+        ``"gated"`` (the default, behind every result so far) goes back up to line up again; ``"graded"``
+        lines up where it is and keeps going down, the slower the farther off (at full speed within the
+        ``*_descending`` alignments, stopped at ``off_target_xy`` or at twice the heading alignment), so
+        its action is continuous in the alignment error: what a policy that sees the error only to a
+        millimetre or two (from pixels) can copy
     """
 
     approach_height: float = 0.04
@@ -107,8 +113,10 @@ class ExpertSettings:
     reach_margin: float = 0.005
     grasp_headings: int = 36
     grasp: str = "balanced"
+    descent: str = "gated"
 
     _GRASPS = ("balanced", "continuous")
+    _DESCENTS = ("gated", "graded")
     _ANGLES = ("pick_yaw", "place_yaw", "placed_yaw")
 
     @classmethod
@@ -133,6 +141,9 @@ class ExpertSettings:
             elif name == "grasp":
                 if value not in self._GRASPS:
                     raise ValueError(f"ExpertSettings.grasp must be one of {list(self._GRASPS)}, got {value!r}")
+            elif name == "descent":
+                if value not in self._DESCENTS:
+                    raise ValueError(f"ExpertSettings.descent must be one of {list(self._DESCENTS)}, got {value!r}")
             elif name == "release_band":
                 band = tuple(value)
                 if not (len(band) == 2 and all(is_finite_number(v) for v in band)
@@ -147,6 +158,12 @@ class ExpertSettings:
                 raise ValueError(f"ExpertSettings.{name} must be a distance in [0, 0.5] m, got {value!r}")
         if self.slow_step <= 0.0:
             raise ValueError(f"ExpertSettings.slow_step must be > 0 m, got {self.slow_step!r}")
+        if self.descent == "graded":
+            for name in ("pick_xy_descending", "place_xy_descending"):
+                if not getattr(self, name) < self.off_target_xy:
+                    raise ValueError(f"ExpertSettings(descent='graded') slows the descent from {name} to "
+                                     f"off_target_xy, so {name} must be < off_target_xy = {self.off_target_xy!r} m, "
+                                     f"got {getattr(self, name)!r}")
 
 
 def _wrap(angle: float) -> float:
@@ -344,14 +361,19 @@ class ScriptedExpert:
                 return _Plan(np.array([top[0], top[1], carry_z + s.tower_clear_margin]), yaw, False, fast,
                              Phase.LEAVE_TOWER)
             descending = tool[2] < top[2] + s.approach_height - s.descent_depth
+            speed = 1.0
             if xy_err > (s.pick_xy_descending if descending else s.pick_xy) or yaw_err > s.pick_yaw:
                 if descending and xy_err > s.off_target_xy:
                     rise = top[2] + s.approach_height + s.reapproach_rise
                     return _Plan(np.array([tool[0], tool[1], rise]), yaw, False, fast, Phase.REAPPROACH)
-                return _Plan(np.array([top[0], top[1], top[2] + s.approach_height]), yaw, False, fast, Phase.APPROACH)
+                if not (descending and s.descent == "graded"):
+                    return _Plan(np.array([top[0], top[1], top[2] + s.approach_height]), yaw, False, fast,
+                                 Phase.APPROACH)
+                speed = self._descent_speed(xy_err, yaw_err, s.pick_xy_descending, s.pick_yaw)
             # Above the block: go down onto it with the vacuum on; contact seals the cup.
             step = fast if tool[2] > top[2] + s.pick_slow_zone else s.slow_step
-            return _Plan(np.array([top[0], top[1], top[2] - s.press_depth]), yaw, True, step, Phase.PICK)
+            end = self._descend(o, np.array([top[0], top[1], top[2] - s.press_depth]), speed * step)
+            return _Plan(end, yaw, True, step, Phase.PICK)
 
         # Holding: where must the tool go so that the block lands in its slot?
         # The block sits where the cup sealed: keep that offset, turned to the placing heading.
@@ -362,15 +384,36 @@ class ScriptedExpert:
         xy_err = math.hypot(*(tool[:2] - place[:2]))
         yaw_err = abs(math.remainder(tool_yaw - place_yaw, math.pi))
         descending = tool[2] < carry_z - s.descent_depth and xy_err < s.off_target_xy
+        speed, lined_up = 1.0, True
         if xy_err > (s.place_xy_descending if descending else s.place_xy) or yaw_err > s.place_yaw:
             if tool[2] < lift_z - s.descent_depth and xy_err > s.off_target_xy:
                 return _Plan(np.array([tool[0], tool[1], lift_z]), place_yaw, True, fast, Phase.LIFT)
-            return _Plan(np.array([place[0], place[1], max(carry_z, place[2])]), place_yaw, True, fast, Phase.CARRY)
+            if not (descending and s.descent == "graded"):
+                return _Plan(np.array([place[0], place[1], max(carry_z, place[2])]), place_yaw, True, fast,
+                             Phase.CARRY)
+            speed, lined_up = self._descent_speed(xy_err, yaw_err, s.place_xy_descending, s.place_yaw), False
         miss = slot - block
-        if s.release_band[0] < -miss[2] < s.release_band[1] and math.hypot(miss[0], miss[1]) < s.release_xy:
+        if (lined_up and s.release_band[0] < -miss[2] < s.release_band[1]
+                and math.hypot(miss[0], miss[1]) < s.release_xy):
             return _Plan(place, place_yaw, False, s.slow_step, Phase.RELEASE)  # let go
         step = fast if tool[2] > place[2] + s.place_slow_zone else s.slow_step
-        return _Plan(place, place_yaw, True, step, Phase.PLACE)
+        return _Plan(self._descend(o, place, speed * step), place_yaw, True, step, Phase.PLACE)
+
+    def _descent_speed(self, xy_err: float, yaw_err: float, xy_ok: float, yaw_ok: float) -> float:
+        """``descent="graded"``: the share of the descent's speed kept by a tool this far off line (m, rad):
+        1 within ``xy_ok`` and ``yaw_ok``, falling linearly to 0 at ``off_target_xy`` and at twice ``yaw_ok``."""
+        by_xy = (self.settings.off_target_xy - xy_err) / (self.settings.off_target_xy - xy_ok)
+        by_yaw = 2.0 - yaw_err / yaw_ok
+        return min(max(min(by_xy, by_yaw), 0.0), 1.0)
+
+    def _descend(self, o: np.ndarray, end: np.ndarray, most: float) -> np.ndarray:
+        """``descent="graded"``: the waypoint toward ``end`` whose height is at most ``most`` (m) below the
+        commanded tool's, so x-y lines up at full speed while the height follows at the graded one;
+        ``"gated"``: ``end`` itself."""
+        if self.settings.descent == "gated":
+            return end
+        command_z = float(obs_field(o, "target_tool_position")[2])
+        return np.array([end[0], end[1], max(end[2], command_z - most)])
 
     def _highest_tool_z(self, tool: np.ndarray) -> float:
         """Highest top-down tool height (m) at the tool's horizontal distance from the base: the

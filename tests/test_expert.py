@@ -14,6 +14,7 @@ from agents.policies import load_policy
 from agents.scripted import ExpertSettings, ScriptedExpert, main
 from jenga_gym import ENV_ID
 from jenga_gym.envs.jenga_tower import obs_field
+from jenga_gym.envs.observation import OBSERVATION_SLICES
 from jenga_gym.kinematics import ArmSpec
 from jenga_gym.success import CRITERIA
 from jenga_gym.tower import BlockSpec, TowerLayout
@@ -197,11 +198,18 @@ def test_default_settings_are_the_documented_defaults():
     ("grasp_headings", 0, r"grasp_headings must be an int in \[1, 3600\]"),
     ("grasp_headings", 3.5, "grasp_headings must be an int"),
     ("grasp", "smooth", r"grasp must be one of \['balanced', 'continuous'\], got 'smooth'"),
+    ("descent", "smooth", r"descent must be one of \['gated', 'graded'\], got 'smooth'"),
     ("release_xy", True, "release_xy must be a distance"),
 ])
 def test_bad_settings_are_refused(name, value, message):
     with pytest.raises(ValueError, match=message):
         ExpertSettings(**{name: value})
+
+
+def test_graded_descent_needs_room_to_slow_down():
+    with pytest.raises(ValueError, match=r"place_xy_descending must be < off_target_xy = 0.008 m, got 0.008"):
+        ExpertSettings(descent="graded", off_target_xy=0.008)
+    ExpertSettings(descent="gated", off_target_xy=0.008)  # the gated descent has no such band
 
 
 def test_settings_from_a_yaml_entry():
@@ -277,6 +285,62 @@ def test_settings_steer_the_expert():
                                       ScriptedExpert().predict(obs)[0])
     finally:
         env.close()
+
+
+def _descending(env, phase: str, seed: int = 4) -> np.ndarray:
+    """The first observation on the default expert's way down in ``phase`` ("pick" or "place"), past the
+    height where the descent counts as under way and at least 5 mm above its end."""
+    s, h = ExpertSettings(), 0.015
+    expert = ScriptedExpert.for_env(env)
+    obs, _ = env.reset(seed=seed)
+    for _ in range(400):
+        action = expert.predict(obs)[0]
+        o = obs["observation"]
+        tool_z = obs_field(o, "tool_position")[2]
+        if phase == "pick":
+            end = obs_field(o, "block_position")[2] + h / 2
+            under_way = end + s.approach_height - s.descent_depth
+        else:
+            end = obs_field(o, "slot_position")[2] + h / 2
+            under_way = end + h + s.carry_clearance - s.descent_depth
+        if expert.phase.value == phase and end + 0.005 < tool_z < under_way - 0.002:
+            return o.copy()
+        obs, _, terminated, truncated, _ = env.step(action)
+        assert not (terminated or truncated)
+    raise AssertionError(f"the expert never went down in phase {phase}")
+
+
+@pytest.mark.parametrize("phase, field", [("pick", "block_position"), ("place", "slot_position")])
+def test_graded_descent_slows_down_off_line_where_the_gated_one_rises(phase, field):
+    env = gym.make(ENV_ID, start_layers=0)
+    try:
+        o = _descending(env, phase)
+    finally:
+        env.close()
+    gated, graded = ScriptedExpert(), ScriptedExpert(settings=ExpertSettings(descent="graded"))
+    lined_up = ScriptedExpert(settings=ExpertSettings(descent="graded")).predict(o)[0]
+    assert lined_up[2] < 0.0
+    # Where the tool must go in x-y, less where it is: the block (pick), or about the slot less the block (place).
+    error = obs_field(o, "block_position")[:2] - obs_field(o, "tool_position")[:2]
+    if phase == "place":
+        error = obs_field(o, "slot_position")[:2] - obs_field(o, "block_position")[:2]
+
+    def off_by(distance: float) -> np.ndarray:
+        """``o`` with ``field`` moved so that the tool is ``distance`` (m) off it in +x."""
+        shifted = o.copy()
+        shifted[..., OBSERVATION_SLICES[field]] += np.array([distance - error[0], -error[1], 0.0])
+        return shifted
+
+    down = []
+    for off in (0.0085, 0.009, 0.0095, 0.0098):  # past the descending alignment, inside off_target_xy (10 mm)
+        shifted = off_by(off)
+        assert gated.predict(shifted)[0][2] > 0.0  # back up to line up again
+        action = graded.predict(shifted)[0]
+        assert graded.phase.value == phase and action[0] > 0.0  # on the way down, lining up in x
+        down.append(-action[2])
+    # Slower the farther off (down to the end of the descent, the step can be short of the graded one).
+    assert 0.0 < down[-1] < down[0] and all(a >= b for a, b in zip([-lined_up[2], *down], down, strict=False))
+    assert graded.predict(off_by(0.0105))[0][2] >= 0.0  # off target: as gated
 
 
 def test_expert_drives_an_sb3_vec_env():
@@ -398,6 +462,7 @@ import gymnasium as gym
 import jenga_gym
 from agents.scripted import ScriptedExpert
 from jenga_gym.envs.jenga_tower import obs_field
+from jenga_gym.envs.observation import OBSERVATION_SLICES
 env = gym.make("JengaTower-v0", action_mode="cartesian")
 expert = ScriptedExpert("cartesian")
 obs, info = env.reset(seed=1, options={"start_layers": 9})
