@@ -468,6 +468,25 @@ def test_non_finite_action_raises(bad):
         env.close()
 
 
+def test_step_after_termination_raises():
+    # A step past the end used to judge the placed block again, count it twice and fail deep inside.
+    env = JengaTowerEnv(start_layers=0)
+    expert = ScriptedExpert.for_env(env)
+    try:
+        obs, _ = env.reset(seed=4)
+        steps, terminated, truncated = 0, False, False
+        while not (terminated or truncated):
+            obs, _, terminated, truncated, info = env.step(expert.predict(obs)[0])
+            steps += 1
+        assert terminated and info["is_success"]
+        with pytest.raises(RuntimeError, match=f"the episode terminated at step {steps}: call reset"):
+            env.step(zero_action(env))
+        env.reset(seed=4)
+        env.step(zero_action(env))
+    finally:
+        env.close()
+
+
 @pytest.mark.parametrize("mode, shape",
                          [("cartesian", (4,)), ("cartesian", (6,)), ("cartesian", (1, 5)), ("joint", (5,))])
 def test_wrong_action_shape_raises(mode, shape):

@@ -345,6 +345,7 @@ class JengaTowerEnv(gym.Env):
                     keys[f"{camera.name}_{kind}"] = spaces.Box(0, 255, shape, np.uint8)
         self.observation_space = spaces.Dict(keys)
         self._reset_done = False
+        self._terminated = False
 
     @property
     def spec_arm(self) -> ArmSpec:
@@ -375,6 +376,7 @@ class JengaTowerEnv(gym.Env):
         held = bool(rng.random() < self.start_held) if held is None else bool(held)
         self._start_block(rng, held=held)
         self._reset_done = True
+        self._terminated = False
         judged = self._read_and_judge()
         obs = self._observation(judged["block_settled"])
         info = self._info(judged)
@@ -384,6 +386,9 @@ class JengaTowerEnv(gym.Env):
     def step(self, action):
         if not self._reset_done:
             raise RuntimeError("call reset() before step()")
+        if self._terminated:
+            # A step past the end would judge the last block again (and count it twice).
+            raise RuntimeError(f"the episode terminated at step {self._steps}: call reset() before step()")
         action = np.asarray(action, dtype=np.float64)
         if action.shape != self.action_space.shape:
             raise ValueError(f"action must have shape {self.action_space.shape}, got {action.shape}")
@@ -413,6 +418,7 @@ class JengaTowerEnv(gym.Env):
                 if self.task.completes_tower:
                     self.task.tower_stood = self._stand_test()
         truncated = not terminated and self._steps >= self.max_episode_steps
+        self._terminated = terminated
         obs = self._observation(judged["block_settled"])
         info = self._info(judged, failure_steps_left, drop_steps_left)
         reward = self._add_reward_terms(obs, info)
