@@ -24,6 +24,11 @@ Each round's dataset and the learner that made it are kept in the run folder, ``
 ``dagger/learner_<r>.zip`` (with ``accept: better`` also the refit's builds and the refit, ``dagger/check_<r>/``
 and ``dagger/check_<r>.zip``), and ``dagger/progress.yml`` lists the rounds done: a resumed run reuses them
 and goes on with the next round.
+
+A camera policy (an image-only ``obs_mode``) builds its rounds' episodes with the state beside its images
+(``obs_mode="state+rgbd"``): it acts on its part of each observation
+(:class:`agents.policies.CutObservationPolicy`), the expert labels from the state, and each refit fits the
+policy's auxiliary head, if it has one, to the state as the first cloning did.
 """
 
 from __future__ import annotations
@@ -35,9 +40,11 @@ from typing import Any
 
 from agents.cli import check_int_setting, settings_from_yaml
 from agents.runs import DAGGER, PROGRESS, save_model, write_yaml
+from jenga_gym.envs.jenga_tower import IMAGE_ONLY_MODES
 from jenga_gym.validation import is_number_in
 
-__all__ = ["DaggerSettings", "REFITS", "ACCEPTS", "rounds_done", "dagger_round", "round_datasets"]
+__all__ = ["DaggerSettings", "REFITS", "ACCEPTS", "rounds_done", "dagger_round", "labelled_env_kwargs",
+           "round_datasets"]
 
 # Reset seeds of DAgger episodes: away from the evaluations' (0..., 10 000 + ...) and the shipped recordings'.
 _SEED_PER_TRAINING_SEED = 10_000
@@ -152,6 +159,15 @@ def _unaided(episodes: list) -> tuple[int, int]:
     return completed, -_expert_steps(episodes)
 
 
+def labelled_env_kwargs(env_kwargs: dict, round_kwargs: dict) -> dict:
+    """The environment of a round's episodes: the training's, with the round's ``env_kwargs`` over it, and the
+    state beside the images when the policy sees only images (the labelling expert reads the state)."""
+    merged = {**env_kwargs, **round_kwargs}
+    if merged.get("obs_mode") in IMAGE_ONLY_MODES:
+        merged["obs_mode"] = "state+rgbd"
+    return merged
+
+
 def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, run: Path, env_kwargs: dict,
                  training_seed: int, ray_address: str | None = None, progress: bool = True,
                  expert_settings=None) -> dict[str, Any]:
@@ -159,14 +175,15 @@ def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, 
     the actor is cloned on the pool (with ``accept: better``, kept only if its own builds do as well). The
     model's ``num_timesteps`` grows by the learner's steps (the refit's own builds included).
 
-    :param pool: the episodes cloned so far (demonstrations and earlier rounds); extended in place
+    :param pool: the episodes cloned so far (demonstrations and earlier rounds), as recorded (a camera policy's
+        with the state: they are cut to what it sees, :func:`agents.dataset.fit_observations`); extended in place
     :param run: the run folder (the round's files go to ``run/dagger/``)
     :param env_kwargs: the training's environment arguments (the round's ``env_kwargs`` go over them)
     :param expert_settings: of the labelling expert (:class:`agents.scripted.ExpertSettings`; None: the defaults)
     :return: the round's record, also appended to ``dagger/progress.yml``
     """
-    from agents.cloning import clone_actions, demo_labels, reinitialise_actor  # torch
-    from agents.dataset import load_demos, to_transitions
+    from agents.cloning import auxiliary_labels, clone_actions, demo_labels, reinitialise_actor  # torch
+    from agents.dataset import fit_observations, load_demos, to_transitions
     from agents.recording import record_demos
 
     folder = Path(run) / DAGGER
@@ -177,7 +194,7 @@ def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, 
         """``model`` (saved as ``dagger/<learner_name>.zip``) acts in the round's episodes, the expert labelling."""
         learner = folder / f"{learner_name}.zip"
         save_model(model, learner, with_buffer=False)
-        recording = record_demos(settings.episodes, {**env_kwargs, **settings.env_kwargs}, seed=seed,
+        recording = record_demos(settings.episodes, labelled_env_kwargs(env_kwargs, settings.env_kwargs), seed=seed,
                                  only_success=False, path_or_id=dataset, progress=progress, learner=str(learner),
                                  ray_address=ray_address, overwrite=True, takeover_after=settings.takeover_after,
                                  expert_settings=expert_settings)
@@ -189,14 +206,17 @@ def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, 
     round_data, check_data = _round_paths(run, round_index)
     recording, episodes = builds(f"learner_{round_index}", round_data,
                                  settings.first_seed(training_seed, round_index))
-    data = to_transitions(pool)
+    # A camera policy's pool holds the state too: the expert labelled from it, the auxiliary head's targets
+    # come from it, and the actor is fitted to the part it sees.
+    auxiliary = auxiliary_labels(model, pool)
+    data = to_transitions(fit_observations(pool, model.observation_space))
     checked = settings.accept == "better"
     before = {k: v.clone() for k, v in model.policy.actor.state_dict().items()} if checked else None
     seed = training_seed + 1 + round_index
     if settings.refit == "fresh":
         reinitialise_actor(model, seed)
     losses = clone_actions(model, data["observation"], demo_labels(data), epochs=settings.epochs,
-                           learning_rate=settings.learning_rate, seed=seed)
+                           learning_rate=settings.learning_rate, seed=seed, auxiliary=auxiliary, progress=progress)
     record = {"round": round_index, "episodes": recording.episodes, "learner_steps": recording.transitions,
               "learner_success": round(recording.success_rate, 4),
               "expert_steps": _expert_steps(episodes), "pool_transitions": int(len(data["action"])),

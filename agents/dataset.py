@@ -274,22 +274,14 @@ def fit_observations(episodes: list, space) -> list:
     """
     import dataclasses
 
-    from jenga_gym.envs.observation import PROPRIOCEPTION_SIZE
+    from jenga_gym.envs.observation import cut_observation
 
-    keys = list(space.spaces)
+    keys, size = list(space.spaces), space["observation"].shape[-1]
     out = []
     for ep in episodes:
-        missing = sorted(set(keys) - set(ep.observations))
-        if missing:
-            raise ValueError(f"the demonstrations have no {missing} in their observations (they have "
-                             f"{sorted(ep.observations)}): record them with the model's obs_mode, or 'state+rgbd'")
-        observations = {k: ep.observations[k] for k in keys}
-        size, wanted = observations["observation"].shape[-1], space["observation"].shape[-1]
-        if size != wanted:
-            if wanted != PROPRIOCEPTION_SIZE:
-                raise ValueError(f"demonstration observations of {size} values do not fit the model's {wanted}")
-            observations["observation"] = observations["observation"][..., :PROPRIOCEPTION_SIZE]
-        same = observations.keys() == ep.observations.keys() and size == wanted
+        observations = cut_observation(ep.observations, keys, size)
+        same = observations.keys() == ep.observations.keys() and observations["observation"].shape[-1] == \
+            ep.observations["observation"].shape[-1]
         out.append(ep if same else dataclasses.replace(ep, observations=observations))
     return out
 

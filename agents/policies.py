@@ -16,7 +16,8 @@ from agents.io import atomic_write
 from agents.scripted import ScriptedExpert
 from jenga_gym.extras import exits_on_missing_extra, require
 
-__all__ = ["ALGOS", "RandomPolicy", "load_policy", "algo_of_model", "load_model", "export_model", "main"]
+__all__ = ["ALGOS", "CutObservationPolicy", "RandomPolicy", "load_policy", "algo_of_model", "load_model",
+           "export_model", "main"]
 
 
 def _algos() -> dict:
@@ -59,6 +60,41 @@ class RandomPolicy:
         if np.ndim(obs) > 1:
             return np.stack([self.action_space.sample() for _ in range(len(obs))]), state
         return self.action_space.sample(), state
+
+
+class CutObservationPolicy:
+    """A model trained on an image-only ``obs_mode`` acting in an environment that also gives the state
+    (``obs_mode="state+rgbd"``): each observation is cut to the model's own
+    (:func:`jenga_gym.envs.observation.cut_observation`), so the scripted expert can label the states a
+    camera policy visits (DAgger) and an evaluation can read where its block is.
+
+    :param model: the SB3 model
+    """
+
+    def __init__(self, model):
+        from agents.inference import lean  # torch: loaded with the model by now
+
+        self.model, self._predictor = model, lean(model)
+        self._keys = list(model.observation_space.spaces)
+        self._size = model.observation_space["observation"].shape[-1]
+
+    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
+        from jenga_gym.envs.observation import cut_observation
+
+        seen = cut_observation(observation, self._keys, self._size)
+        return self._predictor.predict(seen, state, episode_start, deterministic)
+
+
+def _sees_part_of(model_space, env_space) -> bool:
+    """Whether ``model_space`` is an image-only observation of the images ``env_space`` has beside the state."""
+    from jenga_gym.envs.observation import OBS_SIZE, PROPRIOCEPTION_SIZE
+
+    dicts = isinstance(model_space, gym.spaces.Dict) and isinstance(env_space, gym.spaces.Dict)
+    if not dicts or not set(model_space.spaces) <= set(env_space.spaces):
+        return False
+    same_rest = all(model_space[k] == env_space[k] for k in model_space.spaces if k != "observation")
+    return (same_rest and model_space["observation"].shape == (PROPRIOCEPTION_SIZE,)
+            and env_space["observation"].shape == (OBS_SIZE,))
 
 
 def algo_of_model(path: str | Path) -> str:
@@ -129,7 +165,9 @@ def load_policy(spec: str, env: gym.Env, algo: str | None = None, seed: int = 0)
     """``"scripted"``, ``"random"`` or the path of a saved SB3 model, ready to ``predict``.
 
     The scripted expert is made for ``env``: its action mode, arm and tower. A residual saved by
-    :func:`agents.residual.save_residual` comes with its base, as the combined policy.
+    :func:`agents.residual.save_residual` comes with its base, as the combined policy. A camera policy
+    (an image-only ``obs_mode``) in an environment of ``obs_mode="state+rgbd"`` over the same cameras sees
+    its part of each observation (:class:`CutObservationPolicy`).
     """
     if spec == "scripted":
         return ScriptedExpert.for_env(env)
@@ -146,6 +184,8 @@ def load_policy(spec: str, env: gym.Env, algo: str | None = None, seed: int = 0)
 
         base = load_model(residual_base(model, spec), env=env)
         return ResidualPolicy(base, model, settings["scale"], settings["gate"], settings.get("turn", True))
+    if _sees_part_of(model.observation_space, env.observation_space) and model.action_space == env.action_space:
+        return CutObservationPolicy(model)
     _check_spaces(model, env, spec)
     return model
 

@@ -560,12 +560,12 @@ class Experiment:
         from agents.cloning import auxiliary_labels
 
         auxiliary = None if config.resume else auxiliary_labels(self.model, demos)  # from the state, before the cut
+        if config.dagger.rounds:
+            self._pool = list(demos)  # as recorded: each round cuts the pool (and reads the state's targets)
         demos = fit_observations(demos, self.model.observation_space)  # a camera policy's, recorded with the state
         data = to_transitions(demos)  # once, for the cloning and the anchor
         if not config.resume:
             self._seed_and_clone(demos, data, auxiliary)
-        if config.dagger.rounds:
-            self._pool = list(demos)
         callbacks = [self._anchor(data)] if config.anchored else []
         if not config.resume:
             write_yaml(self.run_folder / DEMOS_TIMING,

@@ -135,3 +135,60 @@ def test_cloning_fits_the_auxiliary_head_to_the_recorded_state(recorded):
     assert auxiliary_labels(plain, episodes) is None
     with pytest.raises(TypeError, match="auxiliary head, the actor's is CombinedExtractor"):
         BehaviourCloning(plain, data["observation"], actions, auxiliary=labels)
+
+
+def test_a_camera_policy_acts_on_its_part_of_an_observation_with_the_state(recorded, tmp_path):
+    from agents.policies import CutObservationPolicy, load_policy
+    from jenga_gym.envs.observation import PROPRIOCEPTION_SIZE
+
+    episodes, model = recorded
+    model.save(tmp_path / "camera.zip")
+    env = gym.make("JengaTower-v0", obs_mode="state+rgbd", **ENV_KW)
+    state_only = gym.make("JengaTower-v0", **ENV_KW)
+    try:
+        policy = load_policy(str(tmp_path / "camera.zip"), env)
+        assert isinstance(policy, CutObservationPolicy)
+        obs, _ = env.reset(seed=5)
+        for _ in range(3):
+            seen = {k: obs[k] for k in model.observation_space.spaces}
+            seen["observation"] = obs["observation"][:PROPRIOCEPTION_SIZE]
+            action = policy.predict(obs)[0]
+            np.testing.assert_array_equal(action, policy.model.predict(seen, deterministic=True)[0])
+            obs = env.step(action)[0]
+        # An environment without the images is refused as before.
+        with pytest.raises(ValueError, match="was trained on observation Dict"):
+            load_policy(str(tmp_path / "camera.zip"), state_only)
+    finally:
+        env.close()
+        state_only.close()
+
+
+def test_a_dagger_round_of_a_camera_policy_labels_from_the_state_and_fits_the_head(recorded, tmp_path,
+                                                                                 monkeypatch):
+    import agents.cloning
+    from agents.dagger import DaggerSettings, dagger_round, labelled_env_kwargs
+    from agents.dataset import load_demos
+    from jenga_gym.envs.observation import OBS_SIZE, PROPRIOCEPTION_SIZE
+
+    episodes, model = recorded
+    assert labelled_env_kwargs({"obs_mode": "rgbd"}, {"blocks_per_episode": 3}) == {
+        "obs_mode": "state+rgbd", "blocks_per_episode": 3}
+    assert labelled_env_kwargs({"obs_mode": "state"}, {}) == {"obs_mode": "state"}
+    seen = {}
+    real_clone = agents.cloning.clone_actions
+
+    def clone_and_keep(model, observations, actions, **kwargs):
+        seen.update(observation=observations["observation"].shape, auxiliary=kwargs["auxiliary"])
+        return real_clone(model, observations, actions, **kwargs)
+
+    monkeypatch.setattr(agents.cloning, "clone_actions", clone_and_keep)
+    pool = list(episodes)
+    settings = DaggerSettings(rounds=1, episodes=1, epochs=1, env_kwargs={"blocks_per_episode": 1})
+    record = dagger_round(model, pool, settings, 0, tmp_path, {**ENV_KW, "obs_mode": "rgbd"}, 0, progress=False)
+    (new,) = load_demos(str(tmp_path / "dagger" / "round_0"))
+    assert new.observations["observation"].shape[-1] == OBS_SIZE  # the state, for the expert's labels
+    assert "scene_rgb" in new.observations and len(pool) == len(episodes) + 1
+    steps = sum(len(ep) for ep in pool)
+    assert record["pool_transitions"] == steps and seen["observation"] == (steps, PROPRIOCEPTION_SIZE)
+    np.testing.assert_allclose(seen["auxiliary"], auxiliary_labels(model, pool))
+    assert seen["auxiliary"].shape == (steps, AUXILIARY_SIZE)

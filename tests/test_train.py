@@ -938,7 +938,7 @@ def test_a_camera_policy_clones_demonstrations_recorded_with_the_state(tmp_path,
     # The expert cannot record in the image-only mode, and state demonstrations lack the images.
     for name, env_kwargs, message in (
             ("image_only", {}, "the scripted expert reads the state observation (73 values), this one has 27"),
-            ("state", {"obs_mode": "state"}, "the demonstrations have no ['scene_depth', 'scene_rgb']")):
+            ("state", {"obs_mode": "state"}, "the observation has no ['scene_depth', 'scene_rgb']")):
         hp["demos"] = {**demos, "path": str(tmp_path / name), "env_kwargs": env_kwargs}
         with pytest.raises(SystemExit) as exc:
             train_from_argv(_args("sac", tmp_path / f"{name}_runs", _write_yaml(tmp_path / f"{name}.yml", hp), 0))

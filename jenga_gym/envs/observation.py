@@ -8,7 +8,7 @@ A camera's observation is another builder over the same inputs.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -18,7 +18,7 @@ from jenga_gym.sim.scene import SceneState
 from jenga_gym.success import block_yaw
 
 __all__ = ["OBSERVATION_LAYOUT", "OBSERVATION_SLICES", "OBS_SIZE", "PROPRIOCEPTION_FIELDS", "PROPRIOCEPTION_SIZE",
-           "TOP_SLOTS", "obs_field", "Readings", "ObservationBuilder"]
+           "TOP_SLOTS", "cut_observation", "obs_field", "Readings", "ObservationBuilder"]
 
 TOP_SLOTS = 6  # the target's layer and the one below it, as seen in the observation
 
@@ -54,6 +54,28 @@ PROPRIOCEPTION_FIELDS = ("joint_angles", "joint_velocities", "joint_goal", "tool
                          "target_tool_position", "target_tool_yaw_cos_sin", "suction_on_held")
 assert tuple(name for name, _ in OBSERVATION_LAYOUT[:len(PROPRIOCEPTION_FIELDS)]) == PROPRIOCEPTION_FIELDS
 PROPRIOCEPTION_SIZE = OBSERVATION_SLICES[PROPRIOCEPTION_FIELDS[-1]].stop
+
+
+def cut_observation(observation: Mapping[str, np.ndarray], keys, size: int) -> dict[str, np.ndarray]:
+    """An observation of one obs_mode cut to what another sees: only ``keys``, and the ``observation`` vector
+    cut to its first ``size`` values (the proprioception, :data:`PROPRIOCEPTION_SIZE`, for an image-only mode).
+    Arrays with leading axes (a batch, an episode) are cut along the last one. So a camera policy reads an
+    ``obs_mode="state+rgbd"`` observation, which the scripted expert can read too.
+
+    :raise ValueError: a key ``observation`` lacks, or a vector neither ``size`` long nor cuttable to it
+    """
+    missing = sorted(set(keys) - set(observation))
+    if missing:
+        raise ValueError(f"the observation has no {missing} (it has {sorted(observation)}): record or run it "
+                         f"with the policy's obs_mode, or 'state+rgbd'")
+    cut = {k: observation[k] for k in keys}
+    vector = np.asarray(cut["observation"])
+    if vector.shape[-1] != size:
+        if not (size == PROPRIOCEPTION_SIZE and vector.shape[-1] == OBS_SIZE):
+            raise ValueError(f"an observation vector of {vector.shape[-1]} values cannot be cut to {size} (only the "
+                             f"state's {OBS_SIZE} to the proprioception's {PROPRIOCEPTION_SIZE})")
+        cut["observation"] = vector[..., :PROPRIOCEPTION_SIZE]
+    return cut
 
 
 def obs_field(observation: np.ndarray, name: str) -> np.ndarray:
