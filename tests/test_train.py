@@ -433,9 +433,16 @@ def test_dagger_rounds_after_the_clone_and_their_resume(demos, tmp_path, monkeyp
     conf = _write_yaml(tmp_path / "sac.yml", _tiny_hyperparams("sac", dagger=_DAGGER))
     real_round = dagger.dagger_round
 
+    before_round_1 = {}
+
     def stop_in_round_1(model, pool, settings, round_index, *args, **kwargs):
-        if round_index == 1:
-            raise KeyboardInterrupt  # as Ctrl-C while the second round records
+        if round_index == 1:  # as Ctrl-C in the second round's refit: its steps counted, the actor half fitted
+            before_round_1.update({k: v.clone() for k, v in model.policy.actor.state_dict().items()})
+            model.num_timesteps += 999
+            with torch.no_grad():
+                for parameter in model.policy.actor.parameters():
+                    parameter.add_(1.0)
+            raise KeyboardInterrupt
         return real_round(model, pool, settings, round_index, *args, **kwargs)
 
     monkeypatch.setattr(dagger, "dagger_round", stop_in_round_1)
@@ -445,7 +452,10 @@ def test_dagger_rounds_after_the_clone_and_their_resume(demos, tmp_path, monkeyp
     (first,) = dagger.rounds_done(run)
     assert re.search(r"\[dagger\] round 0: [01]/1 episodes completed", out) and "interrupted" in out
     assert first["pool_transitions"] == rec.transitions + first["learner_steps"]
-    assert _progress(run) == first["learner_steps"] == load_model(run / f"{ENV}.zip").num_timesteps > 0
+    saved = load_model(run / f"{ENV}.zip")
+    assert _progress(run) == first["learner_steps"] == saved.num_timesteps > 0
+    # The interrupted round left nothing behind: the saved policy is round 0's, for the resume to redo round 1.
+    assert all(torch.equal(v, before_round_1[k]) for k, v in saved.policy.actor.state_dict().items())
     # The clone is evaluated at 0, the policy after round 0 at its learner's steps.
     assert read_evaluations(run)[0] == [0, first["learner_steps"]]
     assert run_state(run, ENV, 0, final_eval_episodes=0) == "partial"  # a round is missing
