@@ -563,7 +563,9 @@ class Experiment:
         if config.dagger.rounds:
             self._pool = list(demos)  # as recorded: each round cuts the pool (and reads the state's targets)
         demos = fit_observations(demos, self.model.observation_space)  # a camera policy's, recorded with the state
-        data = to_transitions(demos)  # once, for the cloning and the anchor
+        # Once, for the cloning and the anchor; a resumed run's DAgger rounds need none (a camera dataset's copy
+        # is gigabytes).
+        data = to_transitions(demos) if config.anchored or not config.resume else None
         if not config.resume:
             self._seed_and_clone(demos, data, auxiliary)
         callbacks = [self._anchor(data)] if config.anchored else []
