@@ -31,8 +31,8 @@ from tqdm import tqdm
 
 from agents.dataset import as_episodes, to_transitions
 
-__all__ = ["fill_replay_buffer", "demo_labels", "auxiliary_labels", "pretrain_policy", "BehaviourCloning",
-           "clone_actions", "reinitialise_actor"]
+__all__ = ["SUCTION_LOSSES", "fill_replay_buffer", "demo_labels", "auxiliary_labels", "pretrain_policy",
+           "BehaviourCloning", "clone_actions", "reinitialise_actor"]
 
 
 # -- replay buffer -------------------------------------------------------------------------------
@@ -101,6 +101,14 @@ def demo_labels(data: dict[str, Any]) -> np.ndarray:
     return data["action"] if labels is None else np.asarray(labels, dtype=np.float32)
 
 
+# How the suction command (the last action entry, a two-way choice) is fitted: "mse", as the motion, on
+# tanh(mean); "logistic", cross-entropy on the logit 2 mean (tanh(m) = 2 sigmoid(2 m) - 1). With labels of
+# exactly +-1 the MSE drives the mean without bound, where tanh's slope vanishes, so a rare label (the release,
+# a step or two of each episode) barely moves a policy that holds on everywhere else: the cross-entropy's
+# gradient is the error itself.
+SUCTION_LOSSES = ("mse", "logistic")
+
+
 def auxiliary_labels(model, demos) -> np.ndarray | None:
     """The targets of the actor's auxiliary head (its features extractor's ``auxiliary_targets`` of each
     transition's state observation, in :func:`agents.dataset.to_transitions` order), or None when the extractor
@@ -149,10 +157,13 @@ class BehaviourCloning:
     :param auxiliary: (N, K) targets of the features extractor's auxiliary head (``auxiliary_size`` outputs,
         its forward's estimate kept as ``last_auxiliary``, its loss weighed by ``auxiliary_weight``, as
         :class:`agents.pixels.PixelFeatures` has), fitted by MSE beside the actions; None: no auxiliary loss
+    :param suction_loss: ``"mse"`` or ``"logistic"`` (:data:`SUCTION_LOSSES`; a stochastic actor's only): the
+        suction entry's loss, in place of its share of the MSE
     """
 
     def __init__(self, model, observations: dict[str, np.ndarray], actions: np.ndarray,
-                 exploration_std: float | None = 0.1, auxiliary: np.ndarray | None = None):
+                 exploration_std: float | None = 0.1, auxiliary: np.ndarray | None = None,
+                 suction_loss: str = "mse"):
         policy = model.policy
         self.actor = getattr(policy, "actor", None)
         if self.actor is None:
@@ -167,6 +178,12 @@ class BehaviourCloning:
         if self.stochastic and not exploration_std > 0:
             raise ValueError(f"exploration_std must be > 0 or None, got {exploration_std!r}")
         self.log_std_target = math.log(exploration_std) if self.stochastic else None
+        if suction_loss not in SUCTION_LOSSES:
+            raise ValueError(f"suction_loss must be one of {list(SUCTION_LOSSES)}, got {suction_loss!r}")
+        if suction_loss == "logistic" and not self.stochastic:
+            raise ValueError("suction_loss 'logistic' fits the pre-tanh mean of a stochastic actor (SAC, TQC) with "
+                             f"exploration_std set; {type(model).__name__}'s actor has none")
+        self.suction_loss = suction_loss
         self._deterministic = ({"deterministic": True}
                                if "deterministic" in inspect.signature(self.actor.forward).parameters else {})
         self.auxiliary = None
@@ -197,8 +214,14 @@ class BehaviourCloning:
         else:
             mean, log_std, _ = self.actor.get_action_dist_params(obs_t)
         action_loss = F.mse_loss(th.tanh(mean), target)
+        fitted = action_loss
+        if self.suction_loss == "logistic":  # the motion's MSE, and the suction's cross-entropy in its place
+            motion = F.mse_loss(th.tanh(mean[..., :-1]), target[..., :-1])
+            suction = F.binary_cross_entropy_with_logits(2.0 * mean[..., -1], (target[..., -1] > 0).float())
+            n = mean.shape[-1]
+            fitted = motion * (n - 1) / n + suction / n
         std_loss = 0.1 * F.mse_loss(log_std, th.full_like(log_std, self.log_std_target))
-        return action_loss + std_loss + self._auxiliary_loss(idx), action_loss
+        return fitted + std_loss + self._auxiliary_loss(idx), action_loss
 
     def _auxiliary_loss(self, idx: np.ndarray):
         """MSE of the auxiliary head's estimate in the forward just taken (0 without auxiliary targets)."""
@@ -235,9 +258,9 @@ def reinitialise_actor(model, seed: int) -> None:
 def clone_actions(model, observations: dict[str, np.ndarray], actions: np.ndarray, epochs: int = 10,
                   batch_size: int = 256, learning_rate: float = 1e-3, seed: int = 0,
                   exploration_std: float | None = 0.1, auxiliary: np.ndarray | None = None,
-                  progress: bool = False) -> list[float]:
+                  progress: bool = False, suction_loss: str = "mse") -> list[float]:
     """Fit the actor of an off-policy SB3 model to (observation, action) pairs
-    (:class:`BehaviourCloning`, with its ``auxiliary`` targets), with a fresh Adam optimiser; with
+    (:class:`BehaviourCloning`, with its ``auxiliary`` targets and ``suction_loss``), with a fresh Adam optimiser; with
     ``progress``, a bar of the epochs and their loss on stderr (a camera policy's cloning takes most of an hour).
 
     The learning rate steps down to 1/3 after half the epochs and to 1/10 after three quarters:
@@ -246,7 +269,7 @@ def clone_actions(model, observations: dict[str, np.ndarray], actions: np.ndarra
 
     :return: mean action MSE of each epoch
     """
-    cloning = BehaviourCloning(model, observations, actions, exploration_std, auxiliary)
+    cloning = BehaviourCloning(model, observations, actions, exploration_std, auxiliary, suction_loss)
     optimizer = th.optim.Adam(cloning.actor.parameters(), lr=learning_rate)
     rng = np.random.default_rng(seed)
     n = len(cloning)

@@ -170,7 +170,7 @@ def labelled_env_kwargs(env_kwargs: dict, round_kwargs: dict) -> dict:
 
 def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, run: Path, env_kwargs: dict,
                  training_seed: int, ray_address: str | None = None, progress: bool = True,
-                 expert_settings=None) -> dict[str, Any]:
+                 expert_settings=None, suction_loss: str = "mse") -> dict[str, Any]:
     """One round: ``model`` acts, the expert labels, ``pool`` (Minari episodes) grows by the round's episodes, and
     the actor is cloned on the pool (with ``accept: better``, kept only if its own builds do as well). The
     model's ``num_timesteps`` grows by the learner's steps (the refit's own builds included).
@@ -180,6 +180,7 @@ def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, 
     :param run: the run folder (the round's files go to ``run/dagger/``)
     :param env_kwargs: the training's environment arguments (the round's ``env_kwargs`` go over them)
     :param expert_settings: of the labelling expert (:class:`agents.scripted.ExpertSettings`; None: the defaults)
+    :param suction_loss: how the refit fits the suction command (:data:`agents.cloning.SUCTION_LOSSES`)
     :return: the round's record, also appended to ``dagger/progress.yml``
     """
     from agents.cloning import auxiliary_labels, clone_actions, demo_labels, reinitialise_actor  # torch
@@ -216,7 +217,8 @@ def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, 
     if settings.refit == "fresh":
         reinitialise_actor(model, seed)
     losses = clone_actions(model, data["observation"], demo_labels(data), epochs=settings.epochs,
-                           learning_rate=settings.learning_rate, seed=seed, auxiliary=auxiliary, progress=progress)
+                           learning_rate=settings.learning_rate, seed=seed, auxiliary=auxiliary, progress=progress,
+                           suction_loss=suction_loss)
     record = {"round": round_index, "episodes": recording.episodes, "learner_steps": recording.transitions,
               "learner_success": round(recording.success_rate, 4),
               "expert_steps": _expert_steps(episodes), "pool_transitions": int(len(data["action"])),

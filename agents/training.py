@@ -73,7 +73,7 @@ CHECKOUT_HYPERPARAMS = Path(__file__).resolve().parent.parent / "hyperparams"
 DEFAULTS: dict[str, int] = {"n_timesteps": 100_000, "n_envs": 1, "pretrain_epochs": 0, "eval_episodes": 20}
 # Keys of a hyperparameter entry that are not arguments of the algorithm.
 _OWN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "demos", "pretrain_epochs", "torch_threads", "eval_episodes",
-             "hold_actor_steps", "bc_steps", "chain_eval", "dagger", "expert", "residual")
+             "hold_actor_steps", "bc_steps", "chain_eval", "dagger", "expert", "residual", "bc_suction_loss")
 RESIDUAL_BASE = "residual_base.zip"  # a residual run's copy of its frozen base, beside the run's models
 
 
@@ -184,6 +184,7 @@ class TrainConfig:
             raise ValueError(f"run_id must be an int >= 1, got {self.run_id!r}")
         self.chain_eval  # noqa: B018  (a bad chain_eval entry is refused before a run folder is made)
         self.expert_settings  # noqa: B018  (so is a bad expert entry)
+        self.bc_suction_loss  # noqa: B018  (and a bad suction loss)
         if self.dagger.rounds and not (self.demos and self.pretrain_epochs > 0 and self.algo in OFF_POLICY):
             raise ValueError(f"dagger rounds start from a clone: they need demonstrations, pretrain_epochs > 0 and an "
                              f"off-policy algorithm {OFF_POLICY} (got demos {self.demos!r}, pretrain_epochs "
@@ -266,6 +267,14 @@ class TrainConfig:
     def bc_steps(self) -> int:
         """Behaviour-cloning steps after each gradient step (:class:`agents.finetune.DemoAnchor`), from the YAML."""
         return int(self.hyperparams.get("bc_steps", 0))
+
+    @property
+    def bc_suction_loss(self) -> str:
+        """How cloning fits the suction command (:data:`agents.cloning.SUCTION_LOSSES`), from the YAML."""
+        value = self.hyperparams.get("bc_suction_loss", "mse")
+        if value not in ("mse", "logistic"):  # agents.cloning.SUCTION_LOSSES, without importing torch here
+            raise ValueError(f"bc_suction_loss must be one of ['mse', 'logistic'], got {value!r}")
+        return value
 
     @property
     def chain_eval(self):
@@ -587,7 +596,8 @@ class Experiment:
         epochs = self.config.pretrain_epochs
         if epochs > 0:
             losses = clone_actions(self.model, data["observation"], demo_labels(data), epochs=epochs,
-                                   seed=self.config.seed, auxiliary=auxiliary, progress=self.config.progress)
+                                   seed=self.config.seed, auxiliary=auxiliary, progress=self.config.progress,
+                                   suction_loss=self.config.bc_suction_loss)
             print(f"policy pretrained for {epochs} epochs (loss {losses[0]:.4f} -> {losses[-1]:.4f})", flush=True)
 
     def _anchor(self, data: dict):
@@ -650,7 +660,7 @@ class Experiment:
             before = self._actor_snapshot()
             try:
                 dagger_round(self.model, self._pool, settings, r, self.run_folder, config.env_kwargs, config.seed,
-                             config.ray_address, config.progress, config.expert_settings)
+                             config.ray_address, config.progress, config.expert_settings, config.bc_suction_loss)
             except KeyboardInterrupt:
                 # A round is all or nothing: what is saved is the policy before it, which a resume rounds again
                 # (a half-fitted actor and the round's learner steps would be taken for a finished round).

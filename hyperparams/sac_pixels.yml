@@ -26,10 +26,11 @@ JengaTower-v0:
       - {name: scene, width: 64, height: 64}
       - {name: wrist, width: 64, height: 64}
   demos:
-    - {path: out/demos/dart_pixels_place6, episodes: 400, noise: 0.5, suction_flip: 0.02, seed: 300000,
+    - {path: out/demos/dart_pixels_graded, episodes: 400, noise: 0.5, suction_flip: 0.02, seed: 300000,
        env_kwargs: {obs_mode: state+rgbd}}
-  expert: {grasp: continuous, pick_yaw: 0.1396, place_yaw: 0.1047, place_xy: 0.006}  # rad, m: 8 deg, 6 deg, 6 mm
+  expert: {grasp: continuous, pick_yaw: 0.1396, place_yaw: 0.1047, place_xy: 0.006, descent: graded}  # rad, m: 8 deg, 6 deg, 6 mm
   pretrain_epochs: 16
+  bc_suction_loss: logistic  # the release is a step or two of each episode: cross-entropy, not MSE on tanh
   eval_episodes: 200
   buffer_size: 1000  # no RL steps: the replay buffer is never filled
   batch_size: 256

@@ -8,7 +8,7 @@ from stable_baselines3 import SAC
 
 import jenga_gym  # noqa: F401  (registers the env)
 from agents.cloning import BehaviourCloning, auxiliary_labels, clone_actions, demo_labels
-from agents.dataset import fit_observations
+from agents.dataset import fit_observations, to_transitions
 from agents.pixels import AUXILIARY_SIZE, PixelFeatures, _random_shift, auxiliary_targets
 from agents.recording import record_demos
 from jenga_gym.envs.jenga_tower import OBSERVATION_SLICES
@@ -102,8 +102,6 @@ def test_cloning_fits_the_auxiliary_head_to_the_recorded_state(recorded):
     first = episodes[0].observations["observation"][0]
     np.testing.assert_allclose(labels[0], auxiliary_targets(first))
     # Cut to what the policy sees; the head learns the block's place from the images.
-    from agents.dataset import to_transitions
-
     data = to_transitions(fit_observations(episodes, model.observation_space))
     actions = demo_labels(data)
     cloning = BehaviourCloning(model, data["observation"], actions, auxiliary=labels)
@@ -192,3 +190,40 @@ def test_a_dagger_round_of_a_camera_policy_labels_from_the_state_and_fits_the_he
     assert record["pool_transitions"] == steps and seen["observation"] == (steps, PROPRIOCEPTION_SIZE)
     np.testing.assert_allclose(seen["auxiliary"], auxiliary_labels(model, pool))
     assert seen["auxiliary"].shape == (steps, AUXILIARY_SIZE)
+
+
+def test_the_logistic_suction_loss_moves_a_policy_that_holds_on_where_it_should_let_go(recorded):
+    # Labels of exactly +-1 fitted by MSE on tanh(mean) drive the mean where tanh is flat: a release label
+    # then barely pulls on a policy that holds on. The cross-entropy on the logit 2 mean pulls with its error.
+    import torch.nn.functional as F
+
+    episodes, model = recorded
+    data = to_transitions(fit_observations(episodes, model.observation_space))
+    actions = demo_labels(data).copy()
+    actions[:, -1] = -1.0  # let go everywhere
+    idx = np.arange(len(actions))
+    actor = model.policy.actor
+    with th.no_grad():
+        actor.mu.bias[-1] = 6.0  # ... where the policy holds on, saturated
+    grads = {}
+    for loss_name in ("mse", "logistic"):
+        cloning = BehaviourCloning(model, data["observation"], actions, suction_loss=loss_name)
+        actor.zero_grad()
+        total, action_mse = cloning.loss(idx)
+        total.backward()
+        grads[loss_name] = float(actor.mu.bias.grad[-1])
+    assert grads["logistic"] > 1000 * grads["mse"] > 0  # both toward letting go; the MSE's all but nothing
+    with th.no_grad():  # the loss fitted: the motion's MSE and the suction's cross-entropy, in its share
+        model.policy.set_training_mode(False)
+        total, action_mse = cloning.loss(idx)
+        mean, log_std, _ = actor.get_action_dist_params(model.policy.obs_to_tensor(data["observation"])[0])
+        target = th.as_tensor(model.policy.scale_action(actions), dtype=th.float32)
+        expected = (F.mse_loss(th.tanh(mean[:, :-1]), target[:, :-1]) * 4 / 5
+                    + F.binary_cross_entropy_with_logits(2 * mean[:, -1], th.zeros(len(idx))) / 5
+                    + 0.1 * F.mse_loss(log_std, th.full_like(log_std, np.log(0.1))))
+        assert float(total) == pytest.approx(float(expected), rel=1e-5)
+        assert float(action_mse) == pytest.approx(float(F.mse_loss(th.tanh(mean), target)), rel=1e-5)
+    with pytest.raises(ValueError, match=r"suction_loss must be one of \['mse', 'logistic'\], got 'hinge'"):
+        BehaviourCloning(model, data["observation"], actions, suction_loss="hinge")
+    with pytest.raises(ValueError, match="suction_loss 'logistic' fits the pre-tanh mean of a stochastic actor"):
+        BehaviourCloning(model, data["observation"], actions, exploration_std=None, suction_loss="logistic")
