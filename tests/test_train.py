@@ -541,6 +541,15 @@ def test_a_bad_dagger_entry_is_refused(entry, message, tmp_path, capsys):
     assert not list(tmp_path.glob("sac/*"))  # refused before a run folder is made
 
 
+def test_a_bad_suction_loss_is_refused(tmp_path, capsys):
+    conf = _write_yaml(tmp_path / "sac.yml", _tiny_hyperparams("sac", bc_suction_loss="hinge"))
+    with pytest.raises(SystemExit) as exc:
+        train_from_argv(_args("sac", tmp_path, conf, 0))
+    assert exc.value.code == 2 and "bc_suction_loss must be one of ['mse', 'logistic'], got 'hinge'" in \
+        capsys.readouterr().err
+    assert not list(tmp_path.glob("sac/*"))
+
+
 def test_yaml_names_the_features_extractor(tmp_path, capsys):
     from agents.features import JengaFeatures
 
