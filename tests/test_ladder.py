@@ -98,6 +98,8 @@ def _random_rollout(env: gym.Env, seed: int, steps: int = 15) -> list:
     for _ in range(steps):
         obs, reward, terminated, truncated, _ = env.step(env.action_space.sample())
         out.append(np.append(obs["observation"], [reward, terminated, truncated]))
+        if terminated or truncated:
+            break
     return out
 
 
