@@ -10,10 +10,12 @@
 # 4 mm): where the default expert's choice flips with a degree or two of heading (rise and turn, or go on
 # down), a clone that sees the heading only that well averages the two and hovers, over the feeder block
 # (results/experiments/pixels_pilot_default_expert) or 12 mm over the slot (results/sweeps/sac_pixels_place2).
-# Each of the three experts places 60/60.
-# No online steps; evaluated on 200 single blocks from random start layers (0-17). Not solved yet: this entry,
-# over 2 seeds, places 0 of 200 blocks on each, the clone hovering over the slot where the expert goes on down
-# (results/sweeps/sac_pixels; docs/cameras.md).
+# With descent: graded it lines up on the way down instead of going back up, and the cloning fits the suction
+# command by cross-entropy (bc_suction_loss). Each of these experts places 60/60 noise-free.
+# No online steps; evaluated on 200 single blocks from random start layers (0-17). Not solved yet: 0 of 200 on
+# each of 2 seeds (results/sweeps/sac_pixels_logistic), the clone holding the block over its slot 2-11 mm off;
+# the graded descent alone 0 and 0 (results/sweeps/sac_pixels_graded), and one DAgger round on those clones
+# 0 and 26% (results/experiments/pixels_graded_dagger; docs/cameras.md).
 JengaTower-v0:
   n_timesteps: 0
   env_kwargs:
