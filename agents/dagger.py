@@ -44,7 +44,7 @@ from jenga_gym.envs.jenga_tower import IMAGE_ONLY_MODES
 from jenga_gym.validation import is_number_in
 
 __all__ = ["DaggerSettings", "REFITS", "ACCEPTS", "rounds_done", "dagger_round", "labelled_env_kwargs",
-           "round_datasets"]
+           "round_datasets", "actor_weights", "restore_actor"]
 
 # Reset seeds of DAgger episodes: away from the evaluations' (0..., 10 000 + ...) and the shipped recordings'.
 _SEED_PER_TRAINING_SEED = 10_000
@@ -159,6 +159,19 @@ def _unaided(episodes: list) -> tuple[int, int]:
     return completed, -_expert_steps(episodes)
 
 
+def actor_weights(model) -> dict[str, Any]:
+    """A copy of the actor's weights, as a round changes them (:func:`restore_actor`)."""
+    return {k: v.clone() for k, v in model.policy.actor.state_dict().items()}
+
+
+def restore_actor(model, weights: dict[str, Any]) -> None:
+    """Put back the actor's ``weights`` (:func:`actor_weights`), and into TD3's target actor, which cloning keeps
+    equal to the actor."""
+    model.policy.actor.load_state_dict(weights)
+    if getattr(model, "actor_target", None) is not None:
+        model.actor_target.load_state_dict(weights)
+
+
 def labelled_env_kwargs(env_kwargs: dict, round_kwargs: dict) -> dict:
     """The environment of a round's episodes: the training's, with the round's ``env_kwargs`` over it, and the
     state beside the images when the policy sees only images (the labelling expert reads the state)."""
@@ -212,7 +225,7 @@ def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, 
     auxiliary = auxiliary_labels(model, pool)
     data = to_transitions(fit_observations(pool, model.observation_space))
     checked = settings.accept == "better"
-    before = {k: v.clone() for k, v in model.policy.actor.state_dict().items()} if checked else None
+    before = actor_weights(model) if checked else None
     seed = training_seed + 1 + round_index
     if settings.refit == "fresh":
         reinitialise_actor(model, seed)
@@ -230,9 +243,7 @@ def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, 
         score, check_score = _unaided(episodes), _unaided(check_episodes)
         kept = check_score >= score
         if not kept:  # the round's policy stays, weights and all (TD3's target actor with it)
-            model.policy.actor.load_state_dict(before)
-            if getattr(model, "actor_target", None) is not None:
-                model.actor_target.load_state_dict(before)
+            restore_actor(model, before)
         record.update(completed_alone=score[0], check_steps=check.transitions, check_completed_alone=check_score[0],
                       check_expert_steps=-check_score[1], refit_kept=kept)
         verdict = (f"; the round's policy completed {score[0]}/{len(episodes)} builds with no help ({-score[1]} "

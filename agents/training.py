@@ -643,7 +643,7 @@ class Experiment:
     def _dagger(self) -> None:
         """The YAML's DAgger rounds not yet done (:mod:`agents.dagger`): the clone is evaluated first, then the
         model after every round, each saved as the run's model."""
-        from agents.dagger import dagger_round, round_datasets, rounds_done
+        from agents.dagger import actor_weights, dagger_round, restore_actor, round_datasets, rounds_done
         from agents.dataset import load_demos
 
         config, settings = self.config, self.config.dagger
@@ -657,33 +657,19 @@ class Experiment:
             for dataset in round_datasets(self.run_folder, r):
                 self._pool.extend(load_demos(str(dataset)))
         for r in range(done, settings.rounds):
-            before = self._actor_snapshot()
+            before, steps_before = actor_weights(self.model), self.model.num_timesteps
             try:
                 dagger_round(self.model, self._pool, settings, r, self.run_folder, config.env_kwargs, config.seed,
                              config.ray_address, config.progress, config.expert_settings, config.bc_suction_loss)
             except KeyboardInterrupt:
                 # A round is all or nothing: what is saved is the policy before it, which a resume rounds again
                 # (a half-fitted actor and the round's learner steps would be taken for a finished round).
-                self._restore_actor(before)
+                restore_actor(self.model, before)
+                self.model.num_timesteps = steps_before
                 raise
             save_model(self.model, self.model_path, with_buffer=False)
             write_progress(self.run_folder, self.model.num_timesteps)
             self.evaluator.evaluate_at(self.model)
-
-    def _actor_snapshot(self) -> dict[str, Any]:
-        """The actor's weights (and a target actor's, TD3's) and the step count, as a DAgger round changes them."""
-        model = self.model
-        target = getattr(model, "actor_target", None)
-        return {"num_timesteps": model.num_timesteps,
-                "actor": {k: v.clone() for k, v in model.policy.actor.state_dict().items()},
-                "actor_target": None if target is None else {k: v.clone() for k, v in target.state_dict().items()}}
-
-    def _restore_actor(self, snapshot: dict[str, Any]) -> None:
-        model = self.model
-        model.num_timesteps = snapshot["num_timesteps"]
-        model.policy.actor.load_state_dict(snapshot["actor"])
-        if snapshot["actor_target"] is not None:
-            model.actor_target.load_state_dict(snapshot["actor_target"])
 
     def save(self) -> None:
         """The model and replay buffer, ``progress.yml`` and this session's ``timing.yml``."""
