@@ -40,6 +40,8 @@ __all__ = ["JengaTowerEnv", "OBSERVATION_LAYOUT", "OBSERVATION_SLICES", "ACTION_
            "OBS_SIZE", "GOAL_SIZE", "OBS_MODES"]
 
 HOME_TOOL = (-0.09, 0.24, 0.30)  # m: where the tool starts, above, between the feeder and the tower
+START_POSES = ("home", "released")
+RELEASED_CLEARANCE = 0.005  # m: the cup over the top face of the block just let go, at the "released" start
 # ~8.3 s at 24 Hz; the scripted expert takes ~100 steps per block (~111 over the whole build, results/)
 _STEPS_PER_BLOCK = 200
 _MAX_REWARD_WEIGHT = 100.0  # the dense reward's weights are in [0, this]
@@ -175,7 +177,12 @@ class JengaTowerEnv(gym.Env):
       (-0.09, 0.24) m, between the feeder and the tower, q5 = 0; the vacuum off;
     - the tower's first ``start_layers`` layers built (``"random"``: uniform over the layers that
       leave room for the episode's blocks; ``options={"start_layers": k}`` overrides it for one
-      episode), each block up to 0.3 mm off its slot in x-y and 0.3 deg in yaw, settled for 0.05 s;
+      episode), and with ``start_partial_layer`` 0 to 2 blocks of the next layer (uniform, as many
+      as leave room), each block up to 0.3 mm off its slot in x-y and 0.3 deg in yaw, settled for 0.05 s;
+    - with ``start_pose="released"`` and a block built, the arm at rest with the empty cup 5 mm over
+      the top face of the last built block, turned to its heading, as a build leaves it just after that
+      block's release (so a single-block episode is one cycle of a build: off the tower, to the feeder,
+      and back to the next slot); with none built, the home pose;
     - the episode's first block lying flat at the feeder (by default centre (-0.25, 0.25) m, long
       axis pointing at the arm's base) with uniform jitter of up to ``jitter_xy`` (10 mm) in x and
       y and ``jitter_yaw`` (15 deg) in yaw. Each later block of the episode arrives there the same
@@ -185,7 +192,8 @@ class JengaTowerEnv(gym.Env):
       that high), up to 2 cm off in x-y and 10 deg in yaw, the cup turned up to 45 deg on it, and
       the arm at that pose instead of the home pose;
     - every random draw comes from ``np_random``, seeded by ``reset(seed=...)``, in this order: the
-      start layers (when random), the built blocks' offsets, the ``start_held`` draw (unless the
+      start layers (when random), the partial layer's blocks (with ``start_partial_layer``), the built
+      blocks' offsets, the ``start_held`` draw (unless the
       option decides), then the feeder jitter or the held pose. The same seed gives the same episode.
 
     **Termination**: all the episode's blocks placed (and, when that completes the 54-block
@@ -207,6 +215,11 @@ class JengaTowerEnv(gym.Env):
     blocks_per_episode     1 (the placement skill, default) .. 54 (the whole build)
     start_layers           layers built and settled at reset: int, or ``"random"``
                            (uniform over those leaving room for the episode's blocks)
+    start_partial_layer    also build 0-2 blocks of the next layer at reset (uniform over
+                           those leaving room), so an episode's first slot is any of a
+                           layer's; default False (always a layer's first)
+    start_pose             where the arm starts: ``"home"`` (default) or ``"released"``
+                           (just over the last built block, as after its release)
     reward_type            ``"sparse"`` (default) or ``"dense"``
     render_mode            ``None``, ``"rgb_array"`` or ``"human"`` (PyBullet GUI)
     feeder_jitter_xy       shorthand replacing ``feeder``'s ``jitter_xy``: position jitter
@@ -259,6 +272,8 @@ class JengaTowerEnv(gym.Env):
         action_mode: str = "cartesian",
         blocks_per_episode: int = 1,
         start_layers: int | str = "random",
+        start_partial_layer: bool = False,
+        start_pose: str = "home",
         reward_type: str = "sparse",
         render_mode: str | None = None,
         feeder_jitter_xy: float | None = None,
@@ -295,11 +310,13 @@ class JengaTowerEnv(gym.Env):
             render_size=render_size, start_held=start_held, dense_yaw_weight=dense_yaw_weight,
             dense_reach_weight=dense_reach_weight, failure_penalty=failure_penalty,
             end_when_disturbed=end_when_disturbed, end_when_released=end_when_released, release_steps=release_steps,
-            obs_mode=obs_mode)
+            obs_mode=obs_mode, start_partial_layer=start_partial_layer, start_pose=start_pose)
         self.action_mode = action_mode
         self.blocks_per_episode = int(blocks_per_episode)
         self.start_layers = start_layers
         self.max_start_layers = checked["max_start_layers"]
+        self.start_partial_layer = start_partial_layer
+        self.start_pose = start_pose
         self.reward_type = reward_type
         self.render_mode = render_mode
         self.render_size = tuple(int(v) for v in render_size)
@@ -368,8 +385,13 @@ class JengaTowerEnv(gym.Env):
         elif not is_int_in(layers, 0, self.max_start_layers):
             raise ValueError(
                 f"options['start_layers'] must be 'random' or an int in [0, {self.max_start_layers}], got {layers!r}")
-        built = self.task.reset(layers)
-        self.scene.reset(rng, built, self.home_q)
+        partial = 0
+        if self.start_partial_layer:
+            room = self.layout.n_blocks - self.blocks_per_episode - layers * self.layout.blocks_per_layer
+            partial = int(rng.integers(0, min(self.layout.blocks_per_layer - 1, room) + 1))
+        built = self.task.reset(layers, partial)
+        start_q = self._released_q(built - 1) if self.start_pose == "released" and built else self.home_q
+        self.scene.reset(rng, built, start_q)
         self._steps = 0
         self._next_block_pending = False
         held = options.get("start_held", None)
@@ -454,6 +476,12 @@ class JengaTowerEnv(gym.Env):
         block = self._block_in_cup(rng) if held else self.scene.present_block(rng)
         positions, _ = self.scene.block_poses()
         self.task.begin_block(block, positions)
+
+    def _released_q(self, slot: int) -> np.ndarray:
+        """The arm's joints with the empty cup just over the top face of the block in ``slot``, turned to its
+        heading: where a build leaves the arm as it lets go of that block."""
+        top, yaw = self.layout.slot_pose(*self.layout.slot_of(slot))
+        return inverse_kinematics(tuple(top + np.array([0.0, 0.0, RELEASED_CLEARANCE])), yaw, spec=self.arm)
 
     def _block_in_cup(self, rng: np.random.Generator) -> int:
         """A held block 2-6 cm above its slot (less where the arm cannot reach so high), up to 2 cm
@@ -547,6 +575,10 @@ def _checked_arguments(layout: TowerLayout, **kw: Any) -> dict[str, Any]:
     size = kw["render_size"]
     if not (len(size) == 2 and all(is_int_in(v, 16, 4096) for v in size)):
         raise ValueError(f"render_size must be (width, height) with ints in [16, 4096], got {size!r}")
+    if not isinstance(kw["start_partial_layer"], bool):
+        raise ValueError(f"start_partial_layer must be True or False, got {kw['start_partial_layer']!r}")
+    if kw["start_pose"] not in START_POSES:
+        raise ValueError(f"start_pose must be one of {list(START_POSES)}, got {kw['start_pose']!r}")
     if not is_number_in(kw["start_held"], 0.0, 1.0):
         raise ValueError(f"start_held must be a probability in [0, 1], got {kw['start_held']!r}")
     if kw["obs_mode"] not in OBS_MODES:

@@ -55,6 +55,7 @@ class PlacementTask:
         self.slot_centres = positions - np.array([0.0, 0.0, layout.block.height / 2])
         self.slot_block: dict[int, int] = {}  # slot -> the block filling it
         self.layers_at_start = 0
+        self.blocks_at_start = 0
         self.placed: list[dict[str, float]] = []
         self.tower_stood: bool | None = None
         self.slot = -1
@@ -62,10 +63,12 @@ class PlacementTask:
         self.disturbed_steps = 0  # consecutive steps the tower has been disturbed beyond the tolerance
 
     # -- the episode's bookkeeping --------------------------------------------------------
-    def reset(self, layers_at_start: int) -> int:
-        """A new episode on a tower built ``layers_at_start`` layers high. :return: the blocks already built"""
+    def reset(self, layers_at_start: int, partial_blocks: int = 0) -> int:
+        """A new episode on a tower built ``layers_at_start`` whole layers high and ``partial_blocks`` blocks
+        of the next. :return: the blocks already built"""
         self.layers_at_start = int(layers_at_start)
-        built = self.layers_at_start * self.layout.blocks_per_layer
+        built = self.layers_at_start * self.layout.blocks_per_layer + int(partial_blocks)
+        self.blocks_at_start = built
         self.slot_block = {slot: slot for slot in range(built)}
         self.episode_slots = list(range(built, built + self.blocks_per_episode))
         self.placed = []
@@ -174,6 +177,7 @@ class PlacementTask:
             "dropped": bool(judged["dropped"]),
             "tower_stood": self.tower_stood,
             "start_layers": self.layers_at_start,
+            "start_blocks": self.blocks_at_start,
             "completes_tower": self.completes_tower,
         }
 
