@@ -30,7 +30,7 @@ SPEC = ArmSpec()
 INFO_KEYS = {
     "is_success", "blocks_placed", "blocks_to_place", "slot", "placement_errors", "block_xy_error",
     "block_z_error", "block_yaw_error", "block_settled", "block_held", "reach_distance", "disturbance",
-    "tower_drift", "collapsed", "tower_stood", "completes_tower", "start_layers", "sim_time",
+    "tower_drift", "collapsed", "tower_stood", "completes_tower", "start_layers", "start_blocks", "sim_time",
     "reward_distance", "reward_yaw", "reward_reach", "reward_placed", "reward_failure", "failure_steps_left",
 }
 REWARD_TERMS = ("reward_distance", "reward_yaw", "reward_reach", "reward_placed", "reward_failure")
@@ -1009,6 +1009,75 @@ def test_start_held_curriculum():
     for bad in (-0.1, 1.5, True, "yes"):
         with pytest.raises(ValueError, match="start_held must be a probability"):
             JengaTowerEnv(start_held=bad).close()
+
+
+def test_start_mid_build_at_any_slot_with_the_arm_as_a_release_leaves_it():
+    """start_partial_layer starts at every slot of a layer; start_pose="released" puts the empty cup just over
+    the last built block, turned to its heading, without moving the tower; the expert goes on from there."""
+    env = make(start_partial_layer=True, start_pose="released")
+    expert = ScriptedExpert.for_env(env)
+    in_layer = set()
+    try:
+        for seed in range(24):
+            obs, info = env.reset(seed=seed)
+            built, layers = info["start_blocks"], info["start_layers"]
+            assert info["slot"] == built and 3 * layers <= built <= 3 * layers + 2, (seed, info)
+            in_layer.add(built % 3)
+            o = obs["observation"]
+            assert not info["block_held"] and obs_field(o, "suction_on_held").tolist() == [0.0, 0.0]
+            assert np.abs(obs_field(o, "joint_velocities")).max() < 1e-3  # at rest
+            tool = obs_field(o, "tool_position")
+            if built == 0:
+                assert tool == pytest.approx((-0.09, 0.24, 0.30), abs=1e-3)  # nothing let go yet: home
+                continue
+            top, yaw = LAYOUT.slot_pose(*LAYOUT.slot_of(built - 1))
+            assert tool == pytest.approx(top + np.array([0.0, 0.0, 0.005]), abs=1e-3), seed
+            assert info["disturbance"] < 1e-3 and not info["collapsed"]
+        assert in_layer == {0, 1, 2}
+        obs, info = env.reset(seed=7, options={"start_layers": 9})
+        assert info["start_blocks"] in (27, 28, 29)
+        for _ in range(200):
+            obs, _, terminated, truncated, info = env.step(expert.predict(obs)[0])
+            if terminated or truncated:
+                break
+        assert info["is_success"]
+    finally:
+        env.close()
+    # Room for the episode's blocks is kept: 54 blocks from an empty table leave none for a partial layer.
+    whole = make(start_partial_layer=True, start_pose="released", blocks_per_episode=54, start_layers=0)
+    try:
+        assert {whole.reset(seed=s)[1]["start_blocks"] for s in range(4)} == {0}
+    finally:
+        whole.close()
+    # The defaults are unchanged: whole layers only, from home.
+    default = make()
+    try:
+        assert {default.reset(seed=s)[1]["start_blocks"] % 3 for s in range(12)} == {0}
+    finally:
+        default.close()
+    with pytest.raises(ValueError, match="start_pose must be one of"):
+        JengaTowerEnv(start_pose="above")
+    with pytest.raises(ValueError, match="start_partial_layer must be True or False"):
+        JengaTowerEnv(start_partial_layer="yes")
+
+
+def test_start_mid_build_same_seed_same_episode():
+    kwargs = {"start_partial_layer": True, "start_pose": "released"}
+    a, b = make(**kwargs), make(**kwargs)
+    try:
+        for seed in (2, 9):
+            oa, ia = a.reset(seed=seed)
+            ob, ib = b.reset(seed=seed)
+            assert_obs_equal(oa, ob)
+            assert_info_equal(ia, ib)
+            action = np.r_[0.3, -0.2, 0.5, 0.1, -1.0].astype(np.float32)
+            for _ in range(10):
+                step_a, step_b = a.step(action), b.step(action)
+                assert_obs_equal(step_a[0], step_b[0])
+                assert step_a[1:4] == step_b[1:4]
+    finally:
+        a.close()
+        b.close()
 
 
 def test_arm_argument_and_its_deprecated_spec_alias():

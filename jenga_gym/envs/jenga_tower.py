@@ -164,7 +164,8 @@ class JengaTowerEnv(gym.Env):
     a drop (``info["dropped"]``); each is 0 on every other step.
 
     Besides the placement's errors and the tower's state, ``info["completes_tower"]`` says whether the
-    episode's last block is the tower's 54th (its end then includes the stand test).
+    episode's last block is the tower's 54th (its end then includes the stand test), and
+    ``info["start_layers"]`` and ``info["start_blocks"]`` give the whole layers and the blocks built at reset.
 
     **Starting state** (``reset(seed, options)``). The PyBullet world and the arm are made at the
     first reset and kept (``PhysicsConfig.keep_world``, on in every preset): each reset removes every
