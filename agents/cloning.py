@@ -135,7 +135,7 @@ def pretrain_policy(model, demos, epochs: int = 10, batch_size: int = 256, learn
     :param exploration_std: see :func:`clone_actions`
     :return: mean loss of each epoch
     """
-    data = to_transitions(as_episodes(demos, root))
+    data = to_transitions(as_episodes(demos, root), next_observations=False)
     obs = data["observation"]
     if normalizer is not None:
         obs = normalizer.normalize_obs(obs)

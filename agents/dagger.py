@@ -223,7 +223,7 @@ def dagger_round(model, pool: list, settings: DaggerSettings, round_index: int, 
     # A camera policy's pool holds the state too: the expert labelled from it, the auxiliary head's targets
     # come from it, and the actor is fitted to the part it sees.
     auxiliary = auxiliary_labels(model, pool)
-    data = to_transitions(fit_observations(pool, model.observation_space))
+    data = to_transitions(fit_observations(pool, model.observation_space), next_observations=False)
     checked = settings.accept == "better"
     before = actor_weights(model) if checked else None
     seed = training_seed + 1 + round_index

@@ -286,12 +286,14 @@ def fit_observations(episodes: list, space) -> list:
     return out
 
 
-def to_transitions(demos) -> dict[str, Any]:
+def to_transitions(demos, next_observations: bool = True) -> dict[str, Any]:
     """Episodes (or a dataset's path or id) flattened to ``N`` transitions.
 
-    :return: ``observation`` and ``next_observation`` (dicts of (N, d) arrays), ``action`` (N, A),
-        ``reward``, ``terminated``, ``truncated`` (N,), ``info`` (dict of (N,) arrays: the info that
-        came with ``next_observation``), ``episode`` (N,) the episode's index in ``demos``
+    :param next_observations: whether to make ``next_observation`` too; behaviour cloning needs none, and a
+        camera dataset's copy of it is as large as the images themselves
+    :return: ``observation`` and (unless ``next_observations`` is false) ``next_observation`` (dicts of (N, d)
+        arrays), ``action`` (N, A), ``reward``, ``terminated``, ``truncated`` (N,), ``info`` (dict of (N,)
+        arrays: the info that came with the next observation), ``episode`` (N,) the episode's index in ``demos``
     """
     episodes = as_episodes(demos)
     if not episodes:
@@ -301,9 +303,11 @@ def to_transitions(demos) -> dict[str, Any]:
         return np.concatenate(parts, axis=0)
 
     keys = list(episodes[0].observations)
+    data = {"observation": {k: cat([ep.observations[k][:-1] for ep in episodes]) for k in keys}}
+    if next_observations:
+        data["next_observation"] = {k: cat([ep.observations[k][1:] for ep in episodes]) for k in keys}
     return {
-        "observation": {k: cat([ep.observations[k][:-1] for ep in episodes]) for k in keys},
-        "next_observation": {k: cat([ep.observations[k][1:] for ep in episodes]) for k in keys},
+        **data,
         "action": cat([ep.actions for ep in episodes]),
         "reward": cat([ep.rewards for ep in episodes]),
         "terminated": cat([ep.terminations for ep in episodes]),

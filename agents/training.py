@@ -574,7 +574,7 @@ class Experiment:
         demos = fit_observations(demos, self.model.observation_space)  # a camera policy's, recorded with the state
         # Once, for the cloning and the anchor; a resumed run's DAgger rounds need none (a camera dataset's copy
         # is gigabytes).
-        data = to_transitions(demos) if config.anchored or not config.resume else None
+        data = to_transitions(demos, next_observations=False) if config.anchored or not config.resume else None
         if not config.resume:
             self._seed_and_clone(demos, data, auxiliary)
         callbacks = [self._anchor(data)] if config.anchored else []

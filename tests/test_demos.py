@@ -211,6 +211,11 @@ def test_transitions(recorded):
     assert tr["info"]["block_settled"].shape == tr["info"]["reach_distance"].shape == (n,)
     assert tr["terminated"].sum() == 3 and tr["info"]["is_success"].sum() == 3
     assert np.bincount(tr["episode"]).tolist() == [len(ep) for ep in episodes]
+    # Cloning's form leaves the next observations out and is otherwise the same.
+    lean = to_transitions(episodes, next_observations=False)
+    assert "next_observation" not in lean and set(lean) == set(tr) - {"next_observation"}
+    np.testing.assert_array_equal(lean["observation"]["observation"], tr["observation"]["observation"])
+    np.testing.assert_array_equal(lean["action"], tr["action"])
 
 
 def test_fill_her_buffer(recorded, with_failure, env):
