@@ -1,0 +1,6 @@
+wall_seconds: 1783.7
+sessions:
+- started: '2026-12-24T02:21:18+00:00'
+  action: started
+  wall_seconds: 1783.7
+  returncode: 0
