@@ -31,15 +31,16 @@ def chain_curve(run: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return steps, blocks.mean(axis=1), pace
 
 
-def main() -> None:
+def plot_chain_curves(runs: dict[str, list[Path]], out: Path) -> None:
+    """Each labelled group of runs in its colour, seeds 0, 1, 2 as solid, dashed and dotted lines, into ``out``."""
     fig = Figure(figsize=(11, 4.2))
     placed_ax, pace_ax = fig.subplots(1, 2)
-    for k, (label, runs) in enumerate(RUNS.items()):
-        for run in runs:
+    for k, (label, group) in enumerate(runs.items()):
+        for i, run in enumerate(group):
             steps, placed, pace = chain_curve(run)
             seed = yaml.safe_load((run / "config.yml").read_text())["seed"]
             style = dict(color=f"C{k}", marker="o", ms=3, lw=1.2, alpha=0.8,
-                         label=label if seed == 0 else None, ls=("-", "--", ":")[seed])
+                         label=label if i == 0 else None, ls=("-", "--", ":")[seed])
             placed_ax.plot(steps, placed, **style)
             pace_ax.plot(steps, pace, **style)
     placed_ax.axhline(0.9, color="grey", lw=0.8, ls="--")
@@ -51,12 +52,16 @@ def main() -> None:
     pace_ax.axhline(83.2, color="C3", lw=0.8, ls="--")
     pace_ax.text(0, 83.7, "aim: 25% fewer (83)", fontsize=7, color="C3")
     pace_ax.set(xlabel="training steps", ylabel="steps per block, complete layers", ylim=(80, 115),
-                title="chained evaluation: pace")
+                title="chained evaluation (3-block episodes from home): pace")
     placed_ax.legend(fontsize=7, loc="lower left")
     for ax in (placed_ax, pace_ax):
         ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(HERE / "chain_curves.png", dpi=100)
+    fig.savefig(out, dpi=100)
+
+
+def main() -> None:
+    plot_chain_curves(RUNS, HERE / "chain_curves.png")
 
 
 if __name__ == "__main__":
