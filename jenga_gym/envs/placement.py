@@ -55,7 +55,7 @@ class PlacementTask:
         self.slot_centres = positions - np.array([0.0, 0.0, layout.block.height / 2])
         self.slot_block: dict[int, int] = {}  # slot -> the block filling it
         self.layers_at_start = 0
-        self.blocks_at_start = 0
+        self.episode_slots: list[int] = [0]
         self.placed: list[dict[str, float]] = []
         self.tower_stood: bool | None = None
         self.slot = -1
@@ -68,7 +68,6 @@ class PlacementTask:
         of the next. :return: the blocks already built"""
         self.layers_at_start = int(layers_at_start)
         built = self.layers_at_start * self.layout.blocks_per_layer + int(partial_blocks)
-        self.blocks_at_start = built
         self.slot_block = {slot: slot for slot in range(built)}
         self.episode_slots = list(range(built, built + self.blocks_per_episode))
         self.placed = []
@@ -96,6 +95,11 @@ class PlacementTask:
         self.slot_block[self.slot] = self.block
         self.placed.append(errors)
         return len(self.placed) == self.blocks_per_episode
+
+    @property
+    def blocks_at_start(self) -> int:
+        """The blocks built at reset: the episode's first slot."""
+        return self.episode_slots[0]
 
     @property
     def completes_tower(self) -> bool:
