@@ -35,7 +35,7 @@ from jenga_gym.envs.observation import obs_field
 from jenga_gym.tower import BlockSpec
 from jenga_gym.validation import is_finite_number
 
-__all__ = ["GATES", "ResidualEnv", "ResidualPolicy", "ResidualSettings", "combine", "residual_base",
+__all__ = ["GATES", "TURNS", "ResidualEnv", "ResidualPolicy", "ResidualSettings", "combine", "residual_base",
            "residual_env", "save_residual", "zero_residual_actor"]
 
 
@@ -58,6 +58,15 @@ AT_REST = 1e-3  # rad/s and rad: joints slower than this and this close to their
 def _check_flag(value: bool, name: str) -> bool:
     if not isinstance(value, bool):
         raise ValueError(f"{name} must be true or false, got {value!r}")
+    return value
+
+
+TURNS = (True, False, "holding")  # the residual may turn the tool: always, never, only with a block in the cup
+
+
+def _check_turn(value: bool | str, name: str) -> bool | str:
+    if not (isinstance(value, bool) or value == "holding"):
+        raise ValueError(f"{name} must be true, false or 'holding', got {value!r}")
     return value
 
 
@@ -118,11 +127,13 @@ _CLOSED_WHERE = {
 
 
 def combine(base_action: np.ndarray, residual: np.ndarray, scale: float, gate: str = "none",
-            observation=None, turn: bool = True) -> np.ndarray:
+            observation=None, turn: bool | str = True) -> np.ndarray:
     """The executed action: the base's motion plus ``scale`` times the residual, clipped to [-1, 1];
     the base's suction command (the last entry) unchanged. With ``turn`` false the residual's last motion
     entry (the tool's turn: the heading in cartesian mode, q5 in joint mode) is dropped, so the base alone
-    decides how the cup is turned on a block, and so whether the grasp heading suits the slot.
+    decides how the cup is turned on a block, and so whether the grasp heading suits the slot. With ``turn``
+    ``"holding"`` it is dropped only while the cup is empty: the cup meets each block at the base's heading,
+    and the residual may turn the block it carries (``observation`` is then needed).
 
     ``gate`` decides where the residual may act: ``"none"`` everywhere; ``"speed"``: its bound shrinks with
     the base's own speed (its largest motion entry), so where the base moves slowly (the last centimetres
@@ -144,9 +155,10 @@ def combine(base_action: np.ndarray, residual: np.ndarray, scale: float, gate: s
     action = np.array(base_action, dtype=np.float32, copy=True)
     speed = float(np.max(np.abs(action[:-1])))
     closed = _CLOSED_WHERE.get(gate)
+    if observation is None and (closed is not None or turn == "holding"):
+        what = f"the {gate!r} gate" if closed is not None else "turn 'holding'"
+        raise ValueError(f"{what} reads the observation: pass observation=")
     if closed is not None:
-        if observation is None:
-            raise ValueError(f"the {gate!r} gate reads the observation: pass observation=")
         if closed(observation):
             return action
     if gate == "transit":
@@ -155,7 +167,7 @@ def combine(base_action: np.ndarray, residual: np.ndarray, scale: float, gate: s
     elif gate != "none":  # every gate but these two bounds the residual by the base's own speed
         scale = scale * speed
     residual = np.array(residual, dtype=np.float32)
-    if not turn:
+    if turn is False or (turn == "holding" and not _holding(observation)):
         residual[-1] = 0.0
     motion = action[:-1] + scale * residual
     action[:-1] = np.clip(motion, -1.0, 1.0)
@@ -175,11 +187,12 @@ class ResidualEnv(gym.Wrapper):
     :param scale: the residual's bound, a fraction of the action range, in (0, 2]
     :param gate: where the residual acts, one of :data:`GATES` (:func:`combine`)
     :param cost: reward lost per unit of squared change to the base's motion, >= 0
-    :param turn: whether the residual may turn the tool (:func:`combine`); if not, its last entry is ignored
+    :param turn: whether the residual may turn the tool, one of :data:`TURNS` (:func:`combine`); where it
+        may not, its last entry is ignored
     """
 
     def __init__(self, env: gym.Env, base, scale: float = 0.5, gate: str = "none", cost: float = 0.0,
-                 turn: bool = True):
+                 turn: bool | str = True):
         super().__init__(env)
         if not (is_finite_number(cost) and cost >= 0.0):
             raise ValueError(f"the residual's cost must be a number >= 0, got {cost!r}")
@@ -187,7 +200,7 @@ class ResidualEnv(gym.Wrapper):
         self.scale = _check_scale(scale)
         self.gate = _check_gate(gate)
         self.cost = float(cost)
-        self.turn = _check_flag(turn, "the residual's turn")
+        self.turn = _check_turn(turn, "the residual's turn")
         n_motion = env.action_space.shape[0] - 1
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(n_motion,), dtype=np.float32)
         self._obs = None
@@ -217,12 +230,12 @@ class ResidualPolicy:
     :param residual: the trained residual (an SB3 model of :class:`ResidualEnv`'s spaces)
     :param scale: the scale it was trained with
     :param gate: the gate it was trained with
-    :param turn: whether the residual turns the tool (as trained)
+    :param turn: whether the residual turns the tool, one of :data:`TURNS` (as trained)
     """
 
-    def __init__(self, base, residual, scale: float, gate: str = "none", turn: bool = True):
+    def __init__(self, base, residual, scale: float, gate: str = "none", turn: bool | str = True):
         self.base, self.residual, self.scale = lean(base), lean(residual), _check_scale(scale)
-        self.gate, self.turn = _check_gate(gate), _check_flag(turn, "the residual's turn")
+        self.gate, self.turn = _check_gate(gate), _check_turn(turn, "the residual's turn")
 
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
         base_action, _ = self.base.predict(observation, deterministic=True)
@@ -259,7 +272,7 @@ class ResidualSettings:
         checkout); the run keeps a copy, ``residual_base.zip``, which its saved models name
     :param scale: the residual's bound, a fraction of the action range, in (0, 2]
     :param gate: where it acts, one of :data:`GATES`
-    :param turn: whether it may turn the tool (:func:`combine`)
+    :param turn: whether it may turn the tool: true, false or ``"holding"`` (:func:`combine`)
     :param cost: reward lost per squared change to the base's motion (:class:`ResidualEnv`), >= 0
     :param fail_penalty: reward lost by an episode that ends unplaced (:class:`agents.shaping.FailurePenalty`)
     :param block_episodes: each placed block ends the learner's episode (:class:`agents.block_episodes.BlockEpisodes`)
@@ -271,7 +284,7 @@ class ResidualSettings:
     base: str
     scale: float = 1.0
     gate: str = "speed_off_tower"
-    turn: bool = True
+    turn: bool | str = True
     cost: float = 0.0
     fail_penalty: float = 0.0
     block_episodes: bool = False
@@ -283,7 +296,7 @@ class ResidualSettings:
             raise ValueError(f"residual.base must be the path of the base model, got {self.base!r}")
         _check_scale(self.scale)
         _check_gate(self.gate)
-        _check_flag(self.turn, "residual.turn")
+        _check_turn(self.turn, "residual.turn")
         for name, high in (("cost", 1e6), ("fail_penalty", 1e6)):
             value = getattr(self, name)
             if not (is_finite_number(value) and 0.0 <= value <= high):
@@ -310,7 +323,7 @@ def residual_env(env: gym.Env, base, settings: ResidualSettings) -> ResidualEnv:
 
 
 def save_residual(model, path: str | Path, base: str | Path, scale: float, gate: str = "none",
-                  turn: bool = True) -> Path:
+                  turn: bool | str = True) -> Path:
     """Save a trained residual so that :func:`agents.policies.load_policy` (and so ``jenga-evaluate``) loads
     it as the combined policy: the model's file carries its base's path (relative to the residual's own
     folder when the base lies there or below), its scale, its gate and whether it turns the tool. Written
@@ -325,7 +338,7 @@ def save_residual(model, path: str | Path, base: str | Path, scale: float, gate:
     except ValueError:
         base_ref = str(base)
     model.residual_settings = {"base": base_ref, "scale": _check_scale(scale), "gate": _check_gate(gate),
-                               "turn": _check_flag(turn, "the residual's turn")}
+                               "turn": _check_turn(turn, "the residual's turn")}
     path.parent.mkdir(parents=True, exist_ok=True)
     atomic_write(path, model.save)
     return path

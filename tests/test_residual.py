@@ -26,8 +26,22 @@ def test_without_turn_the_residual_leaves_the_tools_turn_to_the_base():
     np.testing.assert_allclose(combine(base, residual, 0.5, turn=False), [0.4, 0.0, 0.2, 0.5, 1.0])
     np.testing.assert_allclose(combine(base, residual, 0.5), [0.4, 0.0, 0.2, 0.0, 1.0])
     np.testing.assert_array_equal(residual, [0.4, 0.4, 0.4, -1.0])  # the caller's array is not changed
-    with pytest.raises(ValueError, match="the residual's turn must be true or false, got 'no'"):
+    with pytest.raises(ValueError, match="the residual's turn must be true, false or 'holding', got 'no'"):
         ResidualPolicy(_Still(), _Still(), 0.5, turn="no")
+
+
+def test_turn_holding_lets_the_residual_turn_only_a_block_in_the_cup():
+    obs, _ = gym.make("JengaTower-v0", blocks_per_episode=1, start_layers=4).reset(seed=3)
+    o = obs["observation"].copy()
+    held = slice(*_field("suction_on_held"))
+    base = np.array([0.2, -0.2, 0.0, 0.5, 1.0], dtype=np.float32)
+    residual = np.array([0.4, 0.4, 0.4, -1.0])
+    o[held] = [1.0, 0.0]  # suction on, nothing held yet: the cup is still empty
+    np.testing.assert_allclose(combine(base, residual, 0.5, observation=o, turn="holding"), [0.4, 0.0, 0.2, 0.5, 1.0])
+    o[held] = [1.0, 1.0]  # carrying a block: the residual's turn counts
+    np.testing.assert_allclose(combine(base, residual, 0.5, observation=o, turn="holding"), [0.4, 0.0, 0.2, 0.0, 1.0])
+    with pytest.raises(ValueError, match="turn 'holding' reads the observation"):
+        combine(base, residual, 0.5, turn="holding")
 
 
 def test_the_gates_open_where_they_say():

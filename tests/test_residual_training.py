@@ -77,7 +77,7 @@ def test_an_unheld_residual_learns_and_resumes(tmp_path):
     ({"scale": 3.0}, "scale must be in (0, 2]"),
     ({"speed": 1}, "residual has unknown keys ['speed']"),
     ({"hold_steps": -1}, "residual.hold_steps must be an int in [0, 1000000000], got -1"),
-    ({"turn": "yes"}, "residual.turn must be true or false, got 'yes'"),
+    ({"turn": "yes"}, "residual.turn must be true, false or 'holding', got 'yes'"),
 ])
 def test_bad_residual_settings_are_refused(entry, message, tmp_path, capsys):
     with pytest.raises(SystemExit) as exc:
