@@ -271,9 +271,11 @@ class TrainConfig:
     @property
     def bc_suction_loss(self) -> str:
         """How cloning fits the suction command (:data:`agents.cloning.SUCTION_LOSSES`), from the YAML."""
+        from agents.cloning import SUCTION_LOSSES  # imports torch: not needed for --help
+
         value = self.hyperparams.get("bc_suction_loss", "mse")
-        if value not in ("mse", "logistic"):  # agents.cloning.SUCTION_LOSSES, without importing torch here
-            raise ValueError(f"bc_suction_loss must be one of ['mse', 'logistic'], got {value!r}")
+        if value not in SUCTION_LOSSES:
+            raise ValueError(f"bc_suction_loss must be one of {list(SUCTION_LOSSES)}, got {value!r}")
         return value
 
     @property

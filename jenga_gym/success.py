@@ -29,7 +29,7 @@ class SuccessCriteria:
     disturbance_tolerance: float = 0.005
     collapse_distance: float = 0.020
     stand_time: float = 2.0
-    release_steps: int = 3  # control steps a block must have been unheld before it counts as resting
+    rest_after_steps: int = 3  # control steps a block must have been unheld before it counts as resting
 
     def within(self, xy: np.ndarray, z: np.ndarray, yaw: np.ndarray) -> np.ndarray:
         return ((np.asarray(xy) < self.xy_tolerance) & (np.abs(z) < self.z_tolerance)

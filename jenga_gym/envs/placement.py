@@ -128,7 +128,7 @@ class PlacementTask:
         else:
             drift = 0.0
         at_rest = float(np.linalg.norm(state.block_velocity)) < c.rest_speed
-        settled = self.unheld_steps >= c.release_steps and at_rest and disturbance <= c.disturbance_tolerance
+        settled = self.unheld_steps >= c.rest_after_steps and at_rest and disturbance <= c.disturbance_tolerance
         # While the tower stays disturbed the block cannot count as placed (settled needs it undisturbed).
         self.disturbed_steps = self.disturbed_steps + 1 if disturbance > c.disturbance_tolerance else 0
         within = bool(c.within(xy, z, yaw))
