@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import copy
+import filecmp
 import json
 import sys
 import zipfile
@@ -190,14 +191,29 @@ def load_policy(spec: str, env: gym.Env, algo: str | None = None, seed: int = 0)
     return model
 
 
-def export_model(source: str | Path, destination: str | Path, algo: str | None = None) -> Path:
+def export_model(source: str | Path, destination: str | Path, algo: str | None = None,
+                 base: str | Path | None = None) -> Path:
     """Copy a trained model without what only training needs: the optimisers' moment
     estimates (half the file) and the replay buffer settings. The copy loads and acts exactly
     like the original; training it further starts its optimisers afresh.
 
+    A residual (:func:`agents.residual.save_residual`) names its base by path, and a run's copy of the base
+    stays in the run's folder, so its export needs ``base``: a file with the same bytes as the run's base
+    (the shipped model it was trained on), which the copy then names.
+
     :return: the written path
     """
     model = load_model(source, algo)
+    settings = getattr(model, "residual_settings", None)
+    if settings:
+        from agents.residual import residual_base, save_residual
+
+        trained_on = residual_base(model, source)
+        if base is None:
+            raise ValueError(f"{source} is a residual on a base: give the base it is to name (--base, a file with "
+                             f"the same bytes as {trained_on})")
+        if not filecmp.cmp(base, trained_on, shallow=False):
+            raise ValueError(f"--base {base} is not the base {source} was trained on ({trained_on})")
     for optimizer in [getattr(model.policy, "optimizer", None),
                       getattr(getattr(model, "actor", None), "optimizer", None),
                       getattr(getattr(model, "critic", None), "optimizer", None),
@@ -205,6 +221,9 @@ def export_model(source: str | Path, destination: str | Path, algo: str | None =
         if optimizer is not None:
             optimizer.state.clear()
     destination = Path(destination)
+    if settings:  # the copy names its new base
+        return save_residual(model, destination, base, settings["scale"], settings["gate"],
+                             settings.get("turn", True))
     destination.parent.mkdir(parents=True, exist_ok=True)
     atomic_write(destination, lambda tmp: model.save(tmp))
     return destination
@@ -219,9 +238,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("source", help="a model .zip written by train.py")
     parser.add_argument("destination", help="the .zip to write")
     parser.add_argument("--algo", choices=ALGOS, help="algorithm (default: read from the file)")
+    parser.add_argument("--base", help="a residual's base, as the copy is to name it (a file with the same bytes "
+                                       "as the run's residual_base.zip)")
     args = parser.parse_args(argv)
+    if args.base and not Path(args.base).is_file():
+        parser.error(f"--base {args.base!r} does not exist")
     try:
-        out = export_model(args.source, args.destination, args.algo)
+        out = export_model(args.source, args.destination, args.algo, args.base)
     except (FileNotFoundError, ValueError) as exc:
         parser.exit(2, f"error: {exc}\n")
     print(f"wrote {out} ({out.stat().st_size / 1e6:.1f} MB) from {args.source}")

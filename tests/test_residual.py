@@ -253,6 +253,42 @@ def test_a_saved_residual_loads_as_the_combined_policy(tmp_path):
                                                                   turn=False))
 
 
+def test_an_exported_residual_names_the_base_it_is_shipped_beside(tmp_path, capsys):
+    import shutil
+
+    from stable_baselines3 import PPO
+
+    from agents.policies import load_model, load_policy
+    from agents.policies import main as export
+
+    shipped = Path(__file__).resolve().parents[1] / "models" / "bc_sac_JengaTower-v0.zip"
+    run, models = tmp_path / "run", tmp_path / "models"
+    run.mkdir()
+    models.mkdir()
+    shutil.copy(shipped, run / "residual_base.zip")  # as train.py keeps the base in the run's folder
+    shutil.copy(shipped, models / "base.zip")
+    env = gym.make("JengaTower-v0")
+    model = PPO("MultiInputPolicy", ResidualEnv(gym.make("JengaTower-v0"), load_model(shipped), gate="speed"),
+                seed=0, device="cpu", n_steps=64, policy_kwargs=dict(net_arch=[8]))
+    source = save_residual(model, run / "best_model", run / "residual_base.zip", 1.0, "speed", turn="holding")
+    with pytest.raises(SystemExit) as exc:
+        export([str(source), str(models / "residual.zip")])
+    assert exc.value.code == 2 and not (models / "residual.zip").exists()
+    assert "is a residual on a base: give the base it is to name (--base" in capsys.readouterr().err
+    with pytest.raises(SystemExit):  # a file that is not the base it was trained on
+        export([str(source), str(models / "residual.zip"), "--base", str(source)])
+    assert "is not the base" in capsys.readouterr().err and not (models / "residual.zip").exists()
+    export([str(source), str(models / "residual.zip"), "--base", str(models / "base.zip")])
+    shutil.rmtree(run)  # the copy needs nothing of the run
+    copy = load_policy(str(models / "residual.zip"), env)
+    assert load_model(models / "residual.zip").residual_settings == {"base": "base.zip", "scale": 1.0,
+                                                                    "gate": "speed", "turn": "holding"}
+    obs, _ = env.reset(seed=3)
+    base_action = load_model(shipped).predict(obs, deterministic=True)[0]
+    np.testing.assert_array_equal(copy.predict(obs)[0], combine(base_action, model.predict(obs, deterministic=True)[0],
+                                                                1.0, "speed", obs, "holding"))
+
+
 def test_the_cost_charges_the_change_the_residual_made():
     kw = dict(blocks_per_episode=1, start_layers=0)
     free = ResidualEnv(gym.make("JengaTower-v0", **kw), _Still(), scale=0.5)
