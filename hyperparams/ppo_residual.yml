@@ -1,5 +1,6 @@
-# A residual on the frozen cartesian clone, trained by PPO for pace (fewer steps per block; not shipped:
-# 93.3% of whole towers across 3 seeds at 12% fewer steps than the expert, results/experiments/residual_cycles).
+# A residual on the frozen cartesian clone, trained by PPO for pace (fewer steps per block): 93.3% of whole towers
+# across 3 seeds at 12% fewer steps than the expert (results/experiments/residual_cycles); seed 0's best_model.zip
+# is models/ppo_residual_bc_sac_300k_online_JengaTower-v0.zip (run with --eval-freq 25000 --save-freq 25000).
 # The clone acts; PPO adds up to the clone's own speed to its motion (never to its suction), starting at
 # zero, and only while the cup is away from the tower (gate speed_away_from_tower): every placement and
 # every departure from the tower is the clone's. Its critic is a state value: with gamma 1 and the sparse

@@ -1,5 +1,5 @@
-# results/experiments/residual_cycles/ppo_residual_cycles_clear.yml (the gate speed_clear_of_tower: the way off
-# the tower is the residual's too) with turn: holding. There the residual turned the empty cup on its way to the
+# ppo_residual_cycles_clear.yml (the gate speed_clear_of_tower: the way off the tower is the residual's too) with
+# turn: holding. There the residual turned the empty cup on its way to the
 # feeder, the cup took blocks at headings the wrist could not turn into their slots, and builds stalled with the
 # block over its slot. Here the cup meets each block at the clone's heading, and the residual may only turn a
 # block it carries.
