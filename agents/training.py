@@ -643,8 +643,9 @@ class Experiment:
             self.model.set_logger(configure(str(self.run_folder / TENSORBOARD / f"{TENSORBOARD}_1"), ["tensorboard"]))
 
     def _dagger(self) -> None:
-        """The YAML's DAgger rounds not yet done (:mod:`agents.dagger`): the clone is evaluated first, then the
-        model after every round, each saved as the run's model."""
+        """The YAML's DAgger rounds not yet done (:mod:`agents.dagger`), each saved as the run's model. The
+        clone is evaluated first, then the model after every round; with ``eval_freq`` 0 neither is (the
+        run's one evaluation is the closing one, :meth:`finish`)."""
         from agents.dagger import actor_weights, dagger_round, restore_actor, round_datasets, rounds_done
         from agents.dataset import load_demos
 
@@ -653,7 +654,8 @@ class Experiment:
         if done >= settings.rounds:
             return
         self._ensure_logger()
-        if not self.evaluator.timesteps:  # the clone the rounds start from
+        between = config.eval_freq > 0
+        if between and not self.evaluator.timesteps:  # the clone the rounds start from
             self.evaluator.evaluate_at(self.model)
         for r in range(done):  # a resumed run: the rounds already recorded are in its pool
             for dataset in round_datasets(self.run_folder, r):
@@ -671,7 +673,8 @@ class Experiment:
                 raise
             save_model(self.model, self.model_path, with_buffer=False)
             write_progress(self.run_folder, self.model.num_timesteps)
-            self.evaluator.evaluate_at(self.model)
+            if between:
+                self.evaluator.evaluate_at(self.model)
 
     def save(self) -> None:
         """The model and replay buffer, ``progress.yml`` and this session's ``timing.yml``."""

@@ -430,7 +430,7 @@ def test_dagger_rounds_after_the_clone_and_their_resume(demos, tmp_path, monkeyp
     from agents.sweep import run_state
 
     path, rec = demos
-    conf = _write_yaml(tmp_path / "sac.yml", _tiny_hyperparams("sac", dagger=_DAGGER))
+    conf = _write_yaml(tmp_path / "sac.yml", _tiny_hyperparams("sac", dagger={**_DAGGER, "rounds": 3}))
     real_round = dagger.dagger_round
 
     before_round_1 = {}
@@ -446,7 +446,7 @@ def test_dagger_rounds_after_the_clone_and_their_resume(demos, tmp_path, monkeyp
         return real_round(model, pool, settings, round_index, *args, **kwargs)
 
     monkeypatch.setattr(dagger, "dagger_round", stop_in_round_1)
-    argv = _args("sac", tmp_path, conf, 0, "--demos", str(path), "--pretrain-epochs", "1")
+    argv = _args("sac", tmp_path, conf, 0, "--demos", str(path), "--pretrain-epochs", "1", "--eval-freq", "1")
     run = train_from_argv(argv)
     out = capsys.readouterr().out
     (first,) = dagger.rounds_done(run)
@@ -466,11 +466,13 @@ def test_dagger_rounds_after_the_clone_and_their_resume(demos, tmp_path, monkeyp
     monkeypatch.setattr(dagger, "dagger_round", real_round)
     train_from_argv(["--resume", str(run), "--eval-freq", "0", "--final-eval-episodes", "0", "--no-progress"])
     out = capsys.readouterr().out
-    first_again, second = dagger.rounds_done(run)
+    first_again, second, third = dagger.rounds_done(run)
     assert first_again == first and "[dagger] round 1:" in out and "round 0:" not in out
     assert second["pool_transitions"] == first["pool_transitions"] + second["learner_steps"]  # round 0 reloaded
-    assert second["num_timesteps"] == first["learner_steps"] + second["learner_steps"] == _progress(run)
-    assert read_evaluations(run)[0] == [0, first["learner_steps"], second["num_timesteps"]]
+    assert second["num_timesteps"] == first["learner_steps"] + second["learner_steps"]
+    assert third["num_timesteps"] == second["num_timesteps"] + third["learner_steps"] == _progress(run)
+    # With --eval-freq 0 no round is evaluated after it: only the run's end (after round 2) is.
+    assert read_evaluations(run)[0] == [0, first["learner_steps"], third["num_timesteps"]]
     assert run_state(run, ENV, 0, final_eval_episodes=0) == "finished"
 
 
