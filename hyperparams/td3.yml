@@ -7,6 +7,8 @@
 # 2. Online TD3: the actor is held at the clone for hold_actor_steps while the critic learns,
 #    then every gradient step is followed by bc_steps cloning steps (agents/finetune.py). Without
 #    the hold and the anchor, 5 000 online steps took the clone from 100% to 0% success.
+# 3. Every periodic evaluation (at 0, the clone, and each --eval-freq steps) also builds 10 whole towers,
+#    so the curve shows whether the online phase unlearns what the clone chains.
 JengaTower-v0:
   n_timesteps: 20000
   env_kwargs: {action_mode: cartesian, blocks_per_episode: 1, start_layers: random, reward_type: sparse}
@@ -26,3 +28,4 @@ JengaTower-v0:
   policy_kwargs: {net_arch: [256, 256, 256], features_extractor_class: agents.features.JengaFeatures}
   hold_actor_steps: 5000
   bc_steps: 4
+  chain_eval: {episodes: 0, tower_every: 1, towers: 10}
