@@ -41,6 +41,10 @@ hyperparams:
     features_extractor_class: agents.features.JengaFeatures
   hold_actor_steps: 5000
   bc_steps: 4
+  chain_eval:
+    episodes: 0
+    tower_every: 1
+    towers: 10
 n_timesteps: 20000
 n_envs: 1
 seed: 0

@@ -1,2 +1,2 @@
-wall_seconds: 773.0
+wall_seconds: 648.7
 what: recording (if the dataset was missing), replay-buffer seeding and cloning
