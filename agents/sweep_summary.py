@@ -168,7 +168,7 @@ def summarize_sweep(log_folder: str | Path, reps: int = DEFAULT_REPS, seed: int 
             aggregates[label]["wall_seconds"] = {"n": len(walls), "mean": float(np.mean(walls)),
                                                  "min": min(walls), "max": max(walls)}
         curves = [m["curve"] for m in members if m["curve"]]
-        if curves:
+        if curves and _cover_common_steps(curves):
             bands[label] = seed_curve_band(curves, reps, seed)
     payload = {"log_folder": str(root), "reps": reps, "bootstrap_seed": seed,
                "interval": "95% percentile stratified bootstrap (rliable.library.get_interval_estimates) over seeds",
@@ -180,6 +180,13 @@ def summarize_sweep(log_folder: str | Path, reps: int = DEFAULT_REPS, seed: int 
     fig = _figure(groups, aggregates, bands, envs)
     atomic_write(root / f"{SUMMARY}.png", lambda tmp: fig.savefig(tmp, dpi=100, format="png"))
     return payload
+
+
+def _cover_common_steps(curves: list) -> bool:
+    """Whether the runs' curves overlap in steps, so that a band over seeds means something. Runs evaluated only
+    at their end (``--eval-freq 0``) after a different number of learner steps each (DAgger rounds) do not:
+    the table gives each run's evaluation, and no band is drawn."""
+    return max(min(steps) for steps, _ in curves) <= min(max(steps) for steps, _ in curves)
 
 
 def _pct(value: float | None) -> str:
@@ -217,7 +224,8 @@ def _markdown(groups: dict[str, list[dict]], aggregates: dict, reps: int) -> str
                 last += " (chained episodes complete)"
             towers, first = _builds(r["last_towers"]), _builds(r["first_towers"], " at {timesteps}")
             wall = "-" if r["wall_seconds"] is None else f"{float(r['wall_seconds']) / 60:.1f} min"
-            steps = f"{r['steps']}/{r['target_steps']}"
+            # n_timesteps 0: a clone, or DAgger rounds whose learner steps are not planned
+            steps = f"{r['steps']}/{r['target_steps']}" if r["target_steps"] else str(r["steps"])
             lines.append(f"| {label} | {r['seed']} | `{r['run']}` | {steps} | {closing} | {tower} | {last} | {towers} "
                          f"| {first} | {wall} |")
     lines += ["", f"## Across seeds (95% stratified-bootstrap CIs, rliable, {reps} resamples)", "",

@@ -12,11 +12,13 @@
 # or go on down), a clone that sees the heading only that well averages the two and hovers
 # (results/experiments/pixels_pilot_default_expert, results/sweeps/sac_pixels_place2). Each of these experts
 # places 60/60 noise-free.
-# The clone alone hovers over its slot (0 of 200 single blocks on each of 2 seeds, results/sweeps/
+# A clone alone stalls over its slot (0 of 200 single blocks on each of 2 seeds, results/sweeps/
 # sac_pixels_graded): the DAgger rounds put it where it goes wrong, with the expert taking over after 150
 # steps without a placement. The cloning epochs (8) and the rounds' refits (2 epochs each) are what fits
-# 60 minutes of training per seed on one core; the rounds are not evaluated in between (train.py
-# --eval-freq 0), the run once at its end, on 200 single blocks from random start layers (0-17).
+# 60 minutes of training per seed on one core; run it with train.py --eval-freq 0, so that the rounds are
+# not evaluated in between, the run once at its end, on 200 single blocks from random start layers (0-17).
+# Three seeds (results/sweeps/sac_pixels_dagger, two at once): 82.5%, 90.5%, 87.5% of 200, in 43-45 min of
+# training each; seed 0 is models/bc_dagger4_sac_pixels_JengaTower-v0.zip (docs/cameras.md).
 JengaTower-v0:
   n_timesteps: 0
   env_kwargs:

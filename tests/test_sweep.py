@@ -508,6 +508,20 @@ def test_summary_of_clone_only_runs(tmp_path):
     assert "| SAC | last periodic evaluation, whole tower | 3 | 90.0% [" in (tmp_path / "sweep_summary.md").read_text()
 
 
+def test_summary_of_runs_evaluated_once_after_different_steps(tmp_path):
+    # DAgger rounds with --eval-freq 0 (hyperparams/sac_pixels.yml): one evaluation per run, at its own learner
+    # steps. No band over seeds (they share no steps); each run's evaluation and the interval across seeds stay.
+    for seed, (steps, rate) in enumerate(((58_951, 0.8), (58_673, 0.9), (59_590, 0.85))):
+        config = _write_run(tmp_path, "sac", seed, [steps], [rate], None) / "config.yml"
+        config.write_text(yaml.safe_dump({**yaml.safe_load(config.read_text()), "n_timesteps": 0}))
+    summary = summarize_sweep(tmp_path, reps=REPS, seed=0)
+    assert summary["curves"] == {}
+    last = summary["aggregates"]["SAC"]["last_eval_success"]
+    assert last["n"] == 3 and last["mean"] == pytest.approx(0.85)
+    assert "| `sac/JengaTower-v0_2` | 58673 | - | - | 90.0% at 58673 |" in (tmp_path / "sweep_summary.md").read_text()
+    assert (tmp_path / "sweep_summary.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
 def test_summary_of_runs_whose_periodic_evaluation_is_chained_only(tmp_path):
     # eval_episodes: 0 and a chain_eval (hyperparams/ppo_residual.yml): the chained episodes are the curve.
     for seed, last in ((1, 14), (2, 18)):
