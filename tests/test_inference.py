@@ -96,3 +96,21 @@ def test_it_pickles_with_its_model():
     again = pickle.loads(pickle.dumps(lean(model)))
     np.testing.assert_array_equal(again.predict(obs, deterministic=True)[0], model.predict(obs, deterministic=True)[0])
     env.close()
+
+
+def test_the_shipped_camera_policy_acts_in_its_yamls_environment():
+    # The pixel policy reads only images, the proprioception and the goal: made with the YAML's env_kwargs
+    # (two 64 px RGB-D cameras), the environment gives it the observation it was trained on.
+    import yaml
+
+    hyperparams = yaml.safe_load((MODELS.parent / "hyperparams" / "sac_pixels.yml").read_text())["JengaTower-v0"]
+    env = gym.make("JengaTower-v0", **hyperparams["env_kwargs"])
+    model = load_policy(str(MODELS / "bc_dagger4_sac_pixels_JengaTower-v0.zip"), env)
+    obs, _ = env.reset(seed=3)
+    seen = []
+    for _ in range(10):  # the policy's own steps, from the home pose toward the feeder
+        seen.append(obs)
+        obs = env.step(model.predict(obs, deterministic=True)[0])[0]
+    _same_actions(model, seen)
+    assert not np.array_equal(seen[0]["wrist_rgb"], seen[-1]["wrist_rgb"])  # the wrist camera moved with the tool
+    env.close()
