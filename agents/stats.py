@@ -23,7 +23,7 @@ import numpy as np
 from jenga_gym.extras import require
 from jenga_gym.validation import is_int_in
 
-__all__ = ["wilson_interval", "DEFAULT_REPS", "seed_interval_estimates", "seed_curve_band"]
+__all__ = ["wilson_interval", "DEFAULT_REPS", "seed_interval_estimates", "seed_curve_band", "cover_common_steps"]
 
 DEFAULT_REPS = 2000  # bootstrap resamples of each interval
 
@@ -103,6 +103,15 @@ def seed_interval_estimates(values: Sequence[float], reps: int = DEFAULT_REPS, s
             "mean": float(point["x"][1]), "mean_ci95": [float(v) for v in ci["x"][:, 1]]}
 
 
+def cover_common_steps(curves: Sequence[tuple[Sequence[int], Sequence[float]]]) -> bool:
+    """Whether learning curves overlap in steps, so that :func:`seed_curve_band` can compare them: runs
+    evaluated once each, after different numbers of steps (DAgger rounds with ``--eval-freq 0``), do not.
+
+    :param curves: per seed, (timesteps, success rate at each), none empty
+    """
+    return max(min(steps) for steps, _ in curves) <= min(max(steps) for steps, _ in curves)
+
+
 def seed_curve_band(curves: Sequence[tuple[Sequence[int], Sequence[float]]], reps: int = DEFAULT_REPS,
                     seed: int = 0) -> dict[str, Any]:
     """The mean over seeds of learning curves and a 95% bootstrap interval of that mean at each step (rliable's
@@ -128,9 +137,9 @@ def seed_curve_band(curves: Sequence[tuple[Sequence[int], Sequence[float]]], rep
         grid = np.array(common)
         rows = [np.array([d[s] for s in common]) for d in by_step]
     else:
-        lo, hi = max(min(d) for d in by_step), min(max(d) for d in by_step)
-        if lo > hi:
+        if not cover_common_steps(curves):
             raise ValueError("the curves cover no common range of steps")
+        lo, hi = max(min(d) for d in by_step), min(max(d) for d in by_step)
         grid = np.unique([s for d in by_step for s in d if lo <= s <= hi])
         rows = [np.interp(grid, list(d), list(d.values())) for d in by_step]
     library, metrics = _rliable()

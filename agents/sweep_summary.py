@@ -30,7 +30,7 @@ from agents.runs import (
     read_yaml,
     steps_done,
 )
-from agents.stats import DEFAULT_REPS, seed_curve_band, seed_interval_estimates, wilson_interval
+from agents.stats import DEFAULT_REPS, cover_common_steps, seed_curve_band, seed_interval_estimates, wilson_interval
 
 __all__ = ["SUMMARY", "collect_runs", "summarize_sweep"]
 
@@ -168,7 +168,7 @@ def summarize_sweep(log_folder: str | Path, reps: int = DEFAULT_REPS, seed: int 
             aggregates[label]["wall_seconds"] = {"n": len(walls), "mean": float(np.mean(walls)),
                                                  "min": min(walls), "max": max(walls)}
         curves = [m["curve"] for m in members if m["curve"]]
-        if curves and _cover_common_steps(curves):
+        if curves and cover_common_steps(curves):  # else (runs each evaluated once, at its own steps) no band
             bands[label] = seed_curve_band(curves, reps, seed)
     payload = {"log_folder": str(root), "reps": reps, "bootstrap_seed": seed,
                "interval": "95% percentile stratified bootstrap (rliable.library.get_interval_estimates) over seeds",
@@ -180,13 +180,6 @@ def summarize_sweep(log_folder: str | Path, reps: int = DEFAULT_REPS, seed: int 
     fig = _figure(groups, aggregates, bands, envs)
     atomic_write(root / f"{SUMMARY}.png", lambda tmp: fig.savefig(tmp, dpi=100, format="png"))
     return payload
-
-
-def _cover_common_steps(curves: list) -> bool:
-    """Whether the runs' curves overlap in steps, so that a band over seeds means something. Runs evaluated only
-    at their end (``--eval-freq 0``) after a different number of learner steps each (DAgger rounds) do not:
-    the table gives each run's evaluation, and no band is drawn."""
-    return max(min(steps) for steps, _ in curves) <= min(max(steps) for steps, _ in curves)
 
 
 def _pct(value: float | None) -> str:
