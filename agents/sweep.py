@@ -34,6 +34,7 @@ the same paths on every machine (a shared filesystem).
 from __future__ import annotations
 
 import argparse
+import inspect
 import json
 import os
 import sys
@@ -389,10 +390,26 @@ def _add_demo_job(jobs: dict[str, DemoJob], spec: dict, env_kwargs: dict, cwd: s
         jobs[key] = job
         return
     other = jobs[key]
-    if (other.episodes, other.env_kwargs, other.settings) != (job.episodes, job.env_kwargs, job.settings):
+    if ((other.episodes, _without_defaults(other.env_kwargs), other.settings)
+            != (job.episodes, _without_defaults(job.env_kwargs), job.settings)):
         raise SweepError(f"{', '.join(other.used_by)} and {algo} would record different demonstrations into "
                          f"{job.path!r}; give one of them another demos path")
     jobs[key] = DemoJob(**{**asdict(other), "used_by": (*other.used_by, algo)})
+
+
+def _without_defaults(env_kwargs: dict[str, Any]) -> dict[str, Any]:
+    """``env_kwargs`` less the arguments that say what the recording environment's default is anyway, so two
+    entries that spell the same environment differently (one with ``start_pose: home``, one without) agree."""
+    import gymnasium as gym
+    from gymnasium.envs.registration import load_env_creator
+
+    spec = gym.spec(ENV_ID)
+    creator = load_env_creator(spec.entry_point) if isinstance(spec.entry_point, str) else spec.entry_point
+    defaults = {name: p.default for name, p in inspect.signature(creator).parameters.items()
+                if p.default is not inspect.Parameter.empty}
+    defaults.update(spec.kwargs)
+    missing = object()
+    return {k: v for k, v in env_kwargs.items() if defaults.get(k, missing) != v}
 
 
 def _check_same_experiment(spec: RunSpec, config: TrainConfig) -> None:

@@ -406,6 +406,30 @@ def test_two_recordings_into_one_path_are_refused(tmp_path):
         sweep._add_demo_job(jobs, {"path": "out/d", "episodes": 3}, {}, str(tmp_path), "ppo")
 
 
+def test_entries_that_spell_the_same_recording_differently_share_it(tmp_path):
+    jobs: dict = {}
+    train_env = {"blocks_per_episode": 1, "start_pose": "released"}
+    sweep._add_demo_job(jobs, {"path": "out/d", "episodes": 2, "env_kwargs": {"blocks_per_episode": 6}},
+                        {"blocks_per_episode": 1}, str(tmp_path), "sac")
+    # the same environment with its default start pose written out: one recording
+    sweep._add_demo_job(jobs, {"path": "out/d", "episodes": 2,
+                               "env_kwargs": {"blocks_per_episode": 6, "start_pose": "home"}},
+                        train_env, str(tmp_path), "td3")
+    assert [j.used_by for j in jobs.values()] == [("sac", "td3")]
+    with pytest.raises(SweepError, match="would record different demonstrations"):  # the start pose inherited
+        sweep._add_demo_job(jobs, {"path": "out/d", "episodes": 2, "env_kwargs": {"blocks_per_episode": 6}},
+                            train_env, str(tmp_path), "ppo")
+
+
+def test_the_shipped_sac_and_td3_share_their_recordings(tmp_path):
+    yml = {algo: str(sweep.REPO / "hyperparams" / f"{algo}.yml") for algo in ("sac", "td3")}
+    _, sac_jobs = plan_sweep(["sac"], [0], tmp_path / "s", ["-conf", yml["sac"]], command=["true"], cwd=tmp_path)
+    _, td3_jobs = plan_sweep(["td3"], [0], tmp_path / "t", ["-conf", yml["td3"]], command=["true"], cwd=tmp_path)
+    assert [j.path for j in sac_jobs] == [j.path for j in td3_jobs]
+    assert [sweep._without_defaults(j.env_kwargs) for j in sac_jobs] == \
+        [sweep._without_defaults(j.env_kwargs) for j in td3_jobs]
+
+
 def test_recording_job_writes_a_dataset_train_py_can_load(tmp_path):
     from agents.dataset import load_demos
 
