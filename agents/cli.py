@@ -46,18 +46,19 @@ def signals_interrupt() -> Iterator[None]:
             signal.signal(sig, handler)
 
 
-def parse_env_kwargs(items: list[str] | None) -> dict:
+def parse_env_kwargs(items: list[str] | None, flag: str = "--env-kwargs") -> dict:
     """``["key:value", ...]`` to a dict; values are read as YAML (``54`` -> int, ``random`` ->
-    str, ``0.005`` -> float, ``[1, 2]`` -> list), as rl-baselines3-zoo's ``--env-kwargs``."""
+    str, ``0.005`` -> float, ``[1, 2]`` -> list), as rl-baselines3-zoo's ``--env-kwargs``; errors name
+    ``flag``."""
     kwargs: dict = {}
     for item in items or []:
         key, sep, value = item.partition(":")
         if not sep or not key:
-            raise ValueError(f"--env-kwargs entries must look like key:value, got {item!r}")
+            raise ValueError(f"{flag} entries must look like key:value, got {item!r}")
         try:
             kwargs[key] = yaml.safe_load(value)
         except yaml.YAMLError as exc:
-            raise ValueError(f"--env-kwargs {item!r}: cannot read the value {value!r}: {exc}") from None
+            raise ValueError(f"{flag} {item!r}: cannot read the value {value!r}: {exc}") from None
     return kwargs
 
 
@@ -66,6 +67,6 @@ class EnvKwargsAction(argparse.Action):
 
     def __call__(self, parser, namespace, values, option_string=None):
         try:
-            setattr(namespace, self.dest, parse_env_kwargs(values))
+            setattr(namespace, self.dest, parse_env_kwargs(values, option_string or "--env-kwargs"))
         except ValueError as exc:
             parser.error(str(exc))

@@ -19,6 +19,7 @@ import sys
 from agents.cli import EnvKwargsAction, signals_interrupt
 from agents.distributed import RayConnectionError, TaskError, add_ray_argument
 from agents.recording import DEFAULT_OUTPUT, Recording, demo_settings, record_demos
+from agents.scripted import ExpertSettings
 from jenga_gym.extras import exits_on_missing_extra
 
 __all__ = ["build_parser", "main"]
@@ -49,6 +50,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--takeover-after", type=int, default=0, metavar="STEPS",
                         help="DAgger: the expert acts after STEPS steps without a placement, until the next "
                              "(default 0: never)")
+    parser.add_argument("--expert", nargs="*", action=EnvKwargsAction, default={}, metavar="KEY:VALUE",
+                        help="the scripted expert's settings (agents.scripted.ExpertSettings fields, a YAML's "
+                             "expert entry), e.g. grasp:continuous descent:graded (default: the tuned ones)")
     parser.add_argument("--max-attempts", type=int, help="episodes to try at most (default max(2 N, N + 20))")
     parser.add_argument("--overwrite", action="store_true", help="replace an existing dataset")
     add_ray_argument(parser, "the attempts")
@@ -65,13 +69,18 @@ def record_from_argv(argv: list[str] | None = None) -> Recording:
     if args.max_attempts is not None and args.max_attempts < args.episodes:
         parser.error(f"--max-attempts must be >= --episodes, got {args.max_attempts}")
     try:
+        expert = ExpertSettings.from_yaml(args.expert)
+    except (TypeError, ValueError) as exc:
+        parser.error(f"--expert: {exc}")
+    try:
         # A kill by PID (a sweep being stopped) ends the recording as Ctrl-C does: its Ray runtime shut down,
         # nothing written.
         with signals_interrupt():
             rec = record_demos(args.episodes, args.env_kwargs, action_mode=args.action_mode,
                                only_success=not args.all, path_or_id=args.output, progress=not args.no_progress,
                                root=args.root, max_attempts=args.max_attempts, overwrite=args.overwrite,
-                               ray_address=args.ray_address, dataset_id=args.dataset_id, **demo_settings(args))
+                               ray_address=args.ray_address, dataset_id=args.dataset_id, expert_settings=expert,
+                               **demo_settings(args))
     except KeyboardInterrupt:
         parser.exit(130, "interrupted: nothing was written\n")
     except TaskError as exc:  # an attempt raised on Ray: nothing was written

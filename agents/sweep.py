@@ -41,7 +41,7 @@ import sys
 import tempfile
 import time
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, dataclass, field, replace
 from datetime import datetime, timezone
 from functools import partial
 from pathlib import Path
@@ -65,6 +65,7 @@ from agents.runs import (
     write_yaml,
 )
 from agents.runs import run_folder as _run_folder
+from agents.scripted import ExpertSettings
 from agents.stats import DEFAULT_REPS
 from agents.supervise import exclusive_lock, run_supervised
 from agents.sweep_summary import SUMMARY, collect_runs, summarize_sweep
@@ -251,6 +252,8 @@ class DemoJob:
     :param settings: the entry's recording settings (:func:`agents.recording.demo_settings`), where given
     :param cwd: working directory
     :param used_by: the algorithms whose runs load it
+    :param expert: the YAML's ``expert`` entry (:class:`agents.scripted.ExpertSettings` fields; empty: the
+        defaults), which records it, as train.py's recording would
     """
 
     path: str
@@ -259,6 +262,7 @@ class DemoJob:
     settings: dict[str, Any]
     cwd: str
     used_by: tuple[str, ...]
+    expert: dict[str, Any] = field(default_factory=dict)
 
     def command(self, ray_address: str | None = None) -> list[str]:
         """``python -m agents.demos`` recording it, its attempts as Ray tasks at ``ray_address`` if given."""
@@ -269,6 +273,8 @@ class DemoJob:
             cmd += ["--" + key.replace("_", "-"), str(value)]
         if self.env_kwargs:
             cmd += ["--env-kwargs", *(f"{k}:{json.dumps(v)}" for k, v in self.env_kwargs.items())]
+        if self.expert:
+            cmd += ["--expert", *(f"{k}:{json.dumps(v)}" for k, v in self.expert.items())]
         if ray_address is not None:
             cmd += ["--ray-address", ray_address]
         return cmd
@@ -366,7 +372,7 @@ def plan_sweep(algos: Sequence[str], seeds: Sequence[int], log_folder: str | Pat
             if k == 0:  # the seeds of an algorithm share their demonstrations
                 for entry in demo_entries(config.demos):
                     if isinstance(entry, dict) and not Path(cwd, str(entry["path"])).exists():
-                        _add_demo_job(demos, entry, config.env_kwargs, cwd, algo)
+                        _add_demo_job(demos, entry, config.env_kwargs, cwd, algo, config.hyperparams.get("expert"))
             spec = RunSpec(algo=algo, env_id=env_id, seed=seed, log_folder=log_folder, train_args=tuple(train_args),
                            target_steps=args.n_timesteps, final_eval_episodes=args.final_eval_episodes,
                            num_cpus=config.n_envs, command=tuple(command or ()), cwd=cwd)
@@ -377,21 +383,22 @@ def plan_sweep(algos: Sequence[str], seeds: Sequence[int], log_folder: str | Pat
     return runs, list(demos.values())
 
 
-def _add_demo_job(jobs: dict[str, DemoJob], spec: dict, env_kwargs: dict, cwd: str, algo: str) -> None:
+def _add_demo_job(jobs: dict[str, DemoJob], spec: dict, env_kwargs: dict, cwd: str, algo: str,
+                  expert: dict | None = None) -> None:
     """One job per dataset path; two configurations recording different data into one path is an error."""
     if "episodes" not in spec:
         raise SweepError(f"the demos entry for {spec['path']!r} ({algo}) has no 'episodes' to record")
     job = DemoJob(path=str(spec["path"]), episodes=int(spec["episodes"]),
                   env_kwargs={**env_kwargs, **spec.get("env_kwargs", {})},
                   settings=demo_settings(spec), cwd=cwd,
-                  used_by=(algo,))
+                  used_by=(algo,), expert=dict(expert or {}))
     key = str(Path(cwd, job.path).resolve())
     if key not in jobs:
         jobs[key] = job
         return
     other = jobs[key]
-    if ((other.episodes, _without_defaults(other.env_kwargs), other.settings)
-            != (job.episodes, _without_defaults(job.env_kwargs), job.settings)):
+    if ((other.episodes, _without_defaults(other.env_kwargs), other.settings, ExpertSettings.from_yaml(other.expert))
+            != (job.episodes, _without_defaults(job.env_kwargs), job.settings, ExpertSettings.from_yaml(job.expert))):
         raise SweepError(f"{', '.join(other.used_by)} and {algo} would record different demonstrations into "
                          f"{job.path!r}; give one of them another demos path")
     jobs[key] = DemoJob(**{**asdict(other), "used_by": (*other.used_by, algo)})

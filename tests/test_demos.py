@@ -298,6 +298,16 @@ def test_cli(tmp_path, capsys):
     with pytest.raises(SystemExit) as exc:  # a dataset id Minari would not take, named
         record_from_argv(["--episodes", "1", "--output", str(tmp_path / "id"), "--dataset-id", "jenga/demos"])
     assert exc.value.code == 2 and "dataset id 'jenga/demos' is not a Minari dataset id" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exc:  # an expert setting that does not exist, named with the valid ones
+        record_from_argv(["--episodes", "1", "--output", str(tmp_path / "ex"), "--expert", "grip:continuous"])
+    err = capsys.readouterr().err
+    assert exc.value.code == 2 and "--expert: unknown expert setting(s) ['grip']" in err and "grasp" in err
+    with pytest.raises(SystemExit) as exc:  # a value out of its range
+        record_from_argv(["--episodes", "1", "--output", str(tmp_path / "ex"), "--expert", "descent:sideways"])
+    assert exc.value.code == 2 and "descent must be one of" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exc:  # not key:value
+        record_from_argv(["--episodes", "1", "--output", str(tmp_path / "ex"), "--expert", "continuous"])
+    assert exc.value.code == 2 and "--expert entries must look like key:value" in capsys.readouterr().err
     with pytest.raises(ValueError, match="contradicts"):
         record_demos(1, {"action_mode": "joint"}, action_mode="cartesian", path_or_id=tmp_path / "x", progress=False)
 

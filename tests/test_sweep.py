@@ -442,6 +442,33 @@ def test_recording_job_writes_a_dataset_train_py_can_load(tmp_path):
     assert sweep.record_demos_job(job)["action"] == "present"
 
 
+def test_recording_job_records_with_the_yamls_expert_as_train_py_does(tmp_path):
+    from agents.dataset import load_demos
+    from agents.scripted import ExpertSettings
+    from agents.training import load_or_record_demos
+
+    env_kwargs, expert = {"blocks_per_episode": 1, "start_layers": 0}, {"grasp": "continuous", "descent": "graded",
+                                                                      "place_yaw": 0.1047}
+    job = sweep.DemoJob(path="demos/sweep", episodes=1, env_kwargs=env_kwargs, settings={"noise": 0.3, "seed": 7},
+                        cwd=str(tmp_path), used_by=("sac",), expert=expert)
+    sweep.record_demos_job(job)
+    ours = load_demos(str(tmp_path / "demos" / "sweep"))[0]
+    theirs = load_or_record_demos({"path": str(tmp_path / "demos" / "train"), "episodes": 1, "noise": 0.3, "seed": 7},
+                                  env_kwargs, progress=False, expert_settings=ExpertSettings.from_yaml(expert))[0]
+    np.testing.assert_array_equal(ours.actions, theirs.actions)  # the labels: the graded expert's, not the default's
+    default = load_or_record_demos({"path": str(tmp_path / "demos" / "default"), "episodes": 1, "noise": 0.3,
+                                    "seed": 7}, env_kwargs, progress=False)[0]
+    assert ours.actions.shape != default.actions.shape or not np.array_equal(ours.actions, default.actions)
+
+
+def test_two_experts_into_one_path_are_refused(tmp_path):
+    jobs: dict = {}
+    sweep._add_demo_job(jobs, {"path": "out/d", "episodes": 2}, {}, str(tmp_path), "sac", {"grasp": "balanced"})
+    sweep._add_demo_job(jobs, {"path": "out/d", "episodes": 2}, {}, str(tmp_path), "td3")  # the default, spelled out
+    with pytest.raises(SweepError, match="would record different demonstrations"):
+        sweep._add_demo_job(jobs, {"path": "out/d", "episodes": 2}, {}, str(tmp_path), "ppo", {"grasp": "continuous"})
+
+
 # -- the summary -----------------------------------------------------------------------------------
 def _write_run(root: Path, algo: str, seed: int, steps: list[int], rates: list[float], closing: float | None,
                wall: float | None = 60.0, episodes: int = 20, tower: float | None = None) -> Path:
