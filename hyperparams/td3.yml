@@ -31,6 +31,7 @@ JengaTower-v0:
   learning_rate: 0.00003
   learning_starts: 0
   noise_std: 0.05
+  policy_delay: 8  # the actor moves every 8th gradient step (TD3's default 2), its anchor after every one
   replay_buffer_class: HerReplayBuffer
   replay_buffer_kwargs: {n_sampled_goal: 4, goal_selection_strategy: future}
   policy_kwargs: {net_arch: [256, 256, 256], features_extractor_class: agents.features.JengaFeatures}
