@@ -1,18 +1,19 @@
 # TD3 + HER started from the scripted expert (rl-baselines3-zoo layout: one entry per env).
-# 1. The clone is sac.yml's: the same two DART datasets of long chains (240 episodes of 6 blocks, 100 of
-#    9 blocks on the top three layers, from home on whole layers; recorded the first time and shared
-#    with sac.yml), which seed the
-#    replay buffer, and the actor cloned on the expert's labels for 40 epochs through the fixed feature
-#    map agents.features.JengaFeatures. (The earlier clone, of 300 3-block episodes, built 7 of 10
-#    whole towers, and its online phase lost 3 of them: results/training/td3_3blocks.)
+# 1. The clone is sac.yml's: the same two DART datasets of long chains (240 episodes of 6 blocks, 100 of 9
+#    blocks over the top three layers, from home on whole layers; recorded the first time, and shared with
+#    sac.yml), which seed the replay buffer, and the actor cloned on the expert's labels for 40 epochs
+#    through the fixed feature map agents.features.JengaFeatures.
 # 2. Online TD3 on the cycles of a build: each single-block episode is any slot of a layer
 #    (start_partial_layer), the arm at rest where the previous block's release left it (start_pose:
-#    released), the states a whole build chains through. The actor is held at the clone for
-#    hold_actor_steps while the critic learns, then every gradient step is followed by bc_steps
-#    cloning steps (agents/finetune.py). Without the hold and the anchor, 5 000 online steps took the
-#    clone from 100% to 0% success.
+#    released), the states a whole build goes through. The actor is held at the clone for hold_actor_steps
+#    while the critic learns; then every gradient step is followed by bc_steps cloning steps
+#    (agents/finetune.py), and the actor moves on the critic every policy_delay-th of them. Without the hold
+#    and the anchor, 5 000 online steps took the clone from 100% to 0% success; with TD3's policy_delay of 2
+#    the actor lost the towers between 10 k and 20 k steps (results/experiments/td3_cycles_delay2); the
+#    earlier recipe, a clone of 300 3-block episodes online from home, lost 3 of its 7
+#    (results/training/td3_3blocks).
 # 3. Every periodic evaluation (at 0, the clone, and each --eval-freq steps) also builds 10 whole towers,
-#    so the curve shows whether the online phase unlearns what the clone chains.
+#    so the curve shows whether the online phase unlearns what the clone chains (results/sweeps/td3_cycles).
 JengaTower-v0:
   n_timesteps: 20000
   env_kwargs: {action_mode: cartesian, blocks_per_episode: 1, start_layers: random, reward_type: sparse,
