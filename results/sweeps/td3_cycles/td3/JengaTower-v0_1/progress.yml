@@ -1,0 +1,1 @@
+num_timesteps: 20000
