@@ -390,8 +390,8 @@ def test_the_shipped_configurations_record_their_datasets_once(tmp_path):
     runs, jobs = plan_sweep(["sac", "td3"], [0, 1], tmp_path / "s", [], command=["true"], cwd=tmp_path)
     assert len(runs) == 4
     assert [(j.path, j.used_by, j.episodes) for j in jobs] == [
-        ("out/demos/dart_cartesian_chain6", ("sac",), 240), ("out/demos/dart_cartesian_top9", ("sac",), 100),
-        ("out/demos/dart_cartesian_3blocks", ("td3",), 300)]
+        ("out/demos/dart_cartesian_chain6", ("sac", "td3"), 240),
+        ("out/demos/dart_cartesian_top9", ("sac", "td3"), 100)]
     online = str(sweep.REPO / "hyperparams" / "sac_online.yml")
     _, jobs = plan_sweep(["sac", "td3"], [0], tmp_path / "t", ["-conf", online], command=["true"], cwd=tmp_path)
     assert [(j.path, j.used_by) for j in jobs] == [("out/demos/dart_cartesian_3blocks", ("sac", "td3"))]
@@ -419,15 +419,6 @@ def test_entries_that_spell_the_same_recording_differently_share_it(tmp_path):
     with pytest.raises(SweepError, match="would record different demonstrations"):  # the start pose inherited
         sweep._add_demo_job(jobs, {"path": "out/d", "episodes": 2, "env_kwargs": {"blocks_per_episode": 6}},
                             train_env, str(tmp_path), "ppo")
-
-
-def test_the_shipped_sac_and_td3_share_their_recordings(tmp_path):
-    yml = {algo: str(sweep.REPO / "hyperparams" / f"{algo}.yml") for algo in ("sac", "td3")}
-    _, sac_jobs = plan_sweep(["sac"], [0], tmp_path / "s", ["-conf", yml["sac"]], command=["true"], cwd=tmp_path)
-    _, td3_jobs = plan_sweep(["td3"], [0], tmp_path / "t", ["-conf", yml["td3"]], command=["true"], cwd=tmp_path)
-    assert [j.path for j in sac_jobs] == [j.path for j in td3_jobs]
-    assert [sweep._without_defaults(j.env_kwargs) for j in sac_jobs] == \
-        [sweep._without_defaults(j.env_kwargs) for j in td3_jobs]
 
 
 def test_recording_job_writes_a_dataset_train_py_can_load(tmp_path):
