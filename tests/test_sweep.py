@@ -454,8 +454,10 @@ def test_recording_job_records_with_the_yamls_expert_as_train_py_does(tmp_path):
 
 def test_two_experts_into_one_path_are_refused(tmp_path):
     jobs: dict = {}
+    # the default grasp written out, then left out: one recording
     sweep._add_demo_job(jobs, {"path": "out/d", "episodes": 2}, {}, str(tmp_path), "sac", {"grasp": "balanced"})
-    sweep._add_demo_job(jobs, {"path": "out/d", "episodes": 2}, {}, str(tmp_path), "td3")  # the default, spelled out
+    sweep._add_demo_job(jobs, {"path": "out/d", "episodes": 2}, {}, str(tmp_path), "td3")
+    assert [j.used_by for j in jobs.values()] == [("sac", "td3")]
     with pytest.raises(SweepError, match="would record different demonstrations"):
         sweep._add_demo_job(jobs, {"path": "out/d", "episodes": 2}, {}, str(tmp_path), "ppo", {"grasp": "continuous"})
 
