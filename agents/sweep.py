@@ -69,7 +69,7 @@ from agents.scripted import ExpertSettings
 from agents.stats import DEFAULT_REPS
 from agents.supervise import exclusive_lock, run_supervised
 from agents.sweep_summary import SUMMARY, collect_runs, summarize_sweep
-from agents.training import TrainConfig, demo_entries
+from agents.training import TrainConfig, demo_entries, recording_env_kwargs
 from agents.training import build_parser as build_train_parser
 from jenga_gym import ENV_ID
 from jenga_gym.extras import exits_on_missing_extra, require
@@ -389,7 +389,7 @@ def _add_demo_job(jobs: dict[str, DemoJob], spec: dict, env_kwargs: dict, cwd: s
     if "episodes" not in spec:
         raise SweepError(f"the demos entry for {spec['path']!r} ({algo}) has no 'episodes' to record")
     job = DemoJob(path=str(spec["path"]), episodes=int(spec["episodes"]),
-                  env_kwargs={**env_kwargs, **spec.get("env_kwargs", {})},
+                  env_kwargs=recording_env_kwargs(spec, env_kwargs),
                   settings=demo_settings(spec), cwd=cwd,
                   used_by=(algo,), expert=dict(expert or {}))
     key = str(Path(cwd, job.path).resolve())

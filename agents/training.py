@@ -422,6 +422,12 @@ def demo_entries(demos: str | dict | list | None) -> list[str | dict]:
     return entries
 
 
+def recording_env_kwargs(entry: dict, env_kwargs: dict) -> dict:
+    """The environment a YAML ``demos`` entry is recorded in: the training's ``env_kwargs`` with the entry's
+    own ``env_kwargs`` over them (train.py and jenga-sweep record with this one rule)."""
+    return {**env_kwargs, **entry.get("env_kwargs", {})}
+
+
 def load_or_record_demos(demos: str | dict | list, env_kwargs: dict, ray_address: str | None = None,
                          progress: bool = True, expert_settings=None) -> list:
     """The demonstration episodes of every dataset of ``demos`` (:func:`demo_entries`), pooled; a missing one
@@ -444,7 +450,7 @@ def _load_or_record_one(spec: str | dict, env_kwargs: dict, ray_address: str | N
     path = str(spec["path"]) if isinstance(spec, dict) else str(spec)
     if isinstance(spec, dict) and not Path(path).exists():
         record = demo_settings(spec)
-        record_env = {**env_kwargs, **spec.get("env_kwargs", {})}
+        record_env = recording_env_kwargs(spec, env_kwargs)
         print(f"recording {spec['episodes']} expert episodes into {path} ({record}, env {record_env})", flush=True)
         rec = record_demos(int(spec["episodes"]), record_env, only_success=False, path_or_id=path,
                            progress=progress, ray_address=ray_address, expert_settings=expert_settings, **record)
