@@ -127,8 +127,6 @@ TARGETS: tuple[tuple[Any, str, str], ...] = (
     (jenga_tower.JengaTowerEnv, "_stand_test", "stand test own code"),
     (controllers.CartesianController, "joint_goal", "IK + action mapping"),
     (controllers.JointController, "joint_goal", "IK + action mapping"),
-    (controllers.CartesianController, "_reachable_q", "IK + action mapping"),
-    (controllers.CartesianController, "_ik_or_none", "IK + action mapping"),
     (controllers.GoalPose, "__call__", "forward kinematics of the joint goal"),
     (jenga_tower.JengaTowerEnv, "_observation", "observation building"),
     (observation.ObservationBuilder, "build", "observation building"),
