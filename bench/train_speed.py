@@ -8,7 +8,9 @@ environments' cost inside a training loop: an env step plus a gradient step. Eac
 fills ``learning_starts`` steps (outside the clock); then every round trains each model for N env
 steps, in an order alternating from round to round so load drift hits both alike. The rates are
 medians over R rounds; "x panda" is the median over rounds of Jenga's rate divided by panda's rate
-in the same round. panda-gym is the optional ``bench`` extra (``pip install -e '.[bench]'``).
+in the same round. Each model's time is also split, per env step, into its environment's ``step``, its
+gradient steps (``model.train``, the replay sampling included) and the rest of SB3's loop. panda-gym is the
+optional ``bench`` extra (``pip install -e '.[bench]'``).
 """
 
 from __future__ import annotations
@@ -58,10 +60,35 @@ def make_model(env_id: str, seed: int, **env_kwargs) -> SAC:
     )
 
 
-def train_rate(model: SAC, steps: int) -> float:
+def time_parts(model: SAC) -> dict[str, float]:
+    """Wrap the model's gradient steps (``model.train``) and its environment's ``step`` (the unwrapped
+    env's, below gymnasium's wrappers) with timers. :return: their accumulated seconds, by part"""
+    seconds = {"env.step": 0.0, "gradient steps": 0.0}
+
+    def timed(part: str, fn):
+        def call(*args, **kwargs):
+            start = time.perf_counter()
+            try:
+                return fn(*args, **kwargs)
+            finally:
+                seconds[part] += time.perf_counter() - start
+        return call
+
+    env = model.get_env().envs[0].unwrapped
+    env.step = timed("env.step", env.step)  # instance attributes: what SB3 and the wrappers call
+    model.train = timed("gradient steps", model.train)
+    return seconds
+
+
+def train_rate(model: SAC, steps: int, parts: dict[str, float]) -> tuple[float, dict[str, float]]:
+    """Train ``steps`` env steps. :return: env steps per second, and ms per env step by part"""
+    before = dict(parts)
     start = time.perf_counter()
     model.learn(steps, reset_num_timesteps=False, progress_bar=False)
-    return steps / (time.perf_counter() - start)
+    wall = time.perf_counter() - start
+    split = {part: 1000 * (parts[part] - before[part]) / steps for part in parts}
+    split["the rest"] = 1000 * wall / steps - sum(split.values())
+    return steps / wall, split
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -83,11 +110,15 @@ def main(argv: list[str] | None = None) -> None:
         models["PandaPickAndPlace-v3 (ee)"] = make_model("PandaPickAndPlace-v3", args.seed)
     for model in models.values():  # fill learning_starts outside the clock
         model.learn(_LEARNING_STARTS, progress_bar=False)
+    timers = {label: time_parts(model) for label, model in models.items()}
     rates: dict[str, list[float]] = {label: [] for label in models}
+    splits: dict[str, list[dict[str, float]]] = {label: [] for label in models}
     labels = list(models)
     for r in range(args.repeat):
         for label in labels if r % 2 == 0 else labels[::-1]:
-            rates[label].append(train_rate(models[label], args.steps))
+            rate, split = train_rate(models[label], args.steps, timers[label])
+            rates[label].append(rate)
+            splits[label].append(split)
         print(f"round {r + 1}/{args.repeat}: " + ", ".join(f"{k} {v[-1]:.1f} steps/s" for k, v in rates.items()),
               flush=True)
     print(f"\nSAC + HER training, {args.steps} env steps (and as many gradient steps) per round, "
@@ -98,6 +129,10 @@ def main(argv: list[str] | None = None) -> None:
         if panda and label.startswith("Jenga"):
             line += f"   {statistics.median(a / b for a, b in zip(values, panda, strict=True)):.2f} x panda"
         print(line)
+    print("  ms per env step (median over rounds): " + "; ".join(
+        f"{label.split()[0]}: " + ", ".join(
+            f"{part} {statistics.median(split[part] for split in values):.2f}" for part in values[0])
+        for label, values in splits.items()))
     print(f"load avg after: {load_avg()}")
 
 
