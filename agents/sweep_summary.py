@@ -1,7 +1,7 @@
 """The summary of a sweep across seeds: ``sweep_summary.{json,md,png}`` in its folder.
 
-Per seed: the closing comparison's per-block success (and the whole tower's, where the comparison built
-towers), the last periodic evaluation, and the wall time. Across the seeds of each algorithm: the
+Per seed: the closing comparison's per-block success (and that of its episodes that end the tower with the
+stand test, where it had any), the last periodic evaluation, and the wall time. Across the seeds of each algorithm: the
 interquartile mean and the mean, each with a 95% stratified-bootstrap confidence interval (``rliable``;
 with one task, a bootstrap over seeds); with fewer than four seeds the IQM trims nothing and equals the
 mean. The figure: the periodic evaluation of every seed, their mean and a 95% bootstrap interval of that
@@ -114,7 +114,7 @@ def collect_runs(log_folder: str | Path) -> list[dict[str, Any]]:
 
 
 _METRICS = (("closing_block_success", "closing comparison, per-block success"),
-            ("closing_tower_success", "closing comparison, whole tower"),
+            ("closing_tower_success", "closing comparison, its episodes that end the tower"),
             ("last_eval_success", "last periodic evaluation"),
             ("first_tower_success", "first periodic evaluation (the run's start, e.g. its clone), whole tower"),
             ("last_tower_success", "last periodic evaluation, whole tower"),
@@ -204,8 +204,9 @@ def _builds(towers: dict | None, suffix: str = "") -> str:
 
 def _markdown(groups: dict[str, list[dict]], aggregates: dict, reps: int) -> str:
     lines = ["# Sweep summary", "", "## Per seed", "",
-             "| algo | seed | run | steps | closing per-block success [95% CI] | whole tower | last periodic eval | "
-             "its whole builds | first eval's whole builds | wall time |", "|---|---|---|---|---|---|---|---|---|---|"]
+             "| algo | seed | run | steps | closing per-block success [95% CI] | its episodes that end the tower | "
+             "last periodic eval | its whole builds | first eval's whole builds | wall time |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for label, members in groups.items():
         for r in members:
             c = r["closing"] or {}
