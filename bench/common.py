@@ -1,5 +1,6 @@
-"""What every benchmark script shares: the machine line at the top of its report, and a way to
-silence the C-level banners of PyBullet and panda-gym.
+"""What every benchmark script shares: the machine line at the top of its report, a way to
+silence the C-level banners of PyBullet and panda-gym, and the ``--json`` file of its figures and
+aims (which ``bench/aims.py`` makes the Benchmarks page's table of).
 
 Importing this module also puts the checkout on ``sys.path``, so ``python bench/<script>.py``
 runs from a checkout that is not installed.
@@ -7,9 +8,12 @@ runs from a checkout that is not installed.
 
 from __future__ import annotations
 
+import argparse
 import contextlib
 import ctypes
+import datetime
 import importlib.metadata
+import json
 import os
 import platform
 import sys
@@ -20,7 +24,8 @@ REPO_ROOT = Path(__file__).resolve().parents[1]
 if str(REPO_ROOT) not in sys.path:
     sys.path.insert(0, str(REPO_ROOT))
 
-__all__ = ["REPO_ROOT", "version", "load_avg", "usable_cores", "machine_info", "quiet_stdout"]
+__all__ = ["REPO_ROOT", "version", "load_avg", "usable_cores", "machine_info", "quiet_stdout", "aim",
+           "add_json_argument", "write_results"]
 
 
 def version(dist: str) -> str:
@@ -84,3 +89,31 @@ def quiet_stdout() -> Iterator[None]:
         os.dup2(saved[1], 2)
         for fd in (*saved, devnull):
             os.close(fd)
+
+
+def aim(workload: str, measured: str, target: str, met: bool | None) -> dict:
+    """One row of the aims table: what was measured (as printed), the aim, and whether it is met
+    (``None`` where the run could not tell, e.g. without its panda-gym baseline)."""
+    return {"workload": workload, "measured": measured, "aim": target, "met": met}
+
+
+def add_json_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--json", metavar="PATH", default=None,
+                        help="also write the figures and the aims to this JSON file (bench/aims.py reads it)")
+
+
+def write_results(path: str | None, script: str, argv: dict, figures: dict, aims: list[dict]) -> None:
+    """Write a run's figures and aims to ``path`` (nothing when ``None``), atomically."""
+    if path is None:
+        return
+    from agents.io import atomic_write  # not at the top: this module puts the checkout on sys.path first
+
+    # The command line as run, but for the --json option itself.
+    shown = [arg for i, arg in enumerate(sys.argv[1:])
+             if arg != "--json" and sys.argv[i] != "--json" and not arg.startswith("--json=")]
+    data = {"script": script, "command": " ".join(["python", f"bench/{script}.py", *shown]),
+            "date": datetime.date.today().isoformat(), "arguments": argv, "machine": machine_info(),
+            "figures": figures, "aims": aims}
+    target = Path(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    atomic_write(target, lambda tmp: tmp.write_text(json.dumps(data, indent=2) + "\n"))

@@ -1,6 +1,6 @@
 """Benchmark: JengaTower-v0 environment speed, against panda-gym's PandaPickAndPlace-v3.
 
-``python bench/env_speed.py [--steps N] [--repeat R] [--seed S] [--skip-panda] [--tower-steps M]``
+``python bench/env_speed.py [--steps N] [--repeat R] [--seed S] [--skip-panda] [--tower-steps M] [--json PATH]``
 
 panda-gym is optional (``pip install -e '.[bench]'``, i.e. ``panda-gym==3.0.7``; it adds only scipy
 and leaves gymnasium, pybullet and numpy as they are). Without it, or with ``--skip-panda``, the
@@ -38,7 +38,7 @@ import statistics
 import sys
 import time
 
-from common import load_avg, machine_info, quiet_stdout  # also puts the checkout on sys.path
+from common import add_json_argument, aim, load_avg, machine_info, quiet_stdout, write_results  # checkout on sys.path
 
 with quiet_stdout():
     import gymnasium as gym
@@ -57,6 +57,8 @@ ENV_ID = jenga_gym.ENV_ID
 PACKAGES = ("numpy", "pybullet", "gymnasium", "panda-gym")  # versions on the report's first line
 ACTION_MODES = ("cartesian", "joint")
 PRESETS = ("fast", "full")
+# Issue 18's aims: random actions (resets included) and the expert's env.step alone, each against panda's rate.
+AIM_RANDOM, AIM_EXPERT_STEP = 1.2, 1.2
 PRESET_TRADES = {
     "fast": "only the top dynamic_layers layers of the settled tower are in the solver while a block is "
             "handled (the rest frozen: static, asleep); after every release the whole tower is dynamic "
@@ -150,6 +152,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--tower-steps", type=int, default=600,
                     help="step cap of one whole-tower episode (default 600; the expert needs ~380)")
     ap.add_argument("--resets", type=int, default=15, help="resets timed alone per environment (default 15)")
+    add_json_argument(ap)
     args = ap.parse_args(argv)
     if min(args.steps, args.repeat, args.tower_steps, args.resets) < 1:
         ap.error("--steps, --repeat, --tower-steps and --resets must be >= 1")
@@ -268,11 +271,29 @@ def main(argv: list[str] | None = None) -> int:
         if lo is not None:
             line += f" | 0 layers {1e3 * med(lo):6.1f} | 17 layers (51 blocks) {1e3 * med(hi):6.1f}"
         print(line)
-    if panda is not None:
-        worst = min((med([a / b for a, b in zip(c.rates, panda.rates, strict=True)]), c.label)
-                    for c in configs if c is not panda)
-        print(f"aim: every JengaTower rate >= 1.0x panda-gym: lowest {worst[0]:.2f}x ({worst[1]}) "
-              f"{'met' if worst[0] >= 1.0 else 'NOT met'}")
+
+    def x_panda(rates: list[float]) -> float | None:
+        return None if panda is None else med([a / b for a, b in zip(rates, panda.rates, strict=True)])
+
+    figures = {"configurations": {}, "panda_rate": med(panda.rates) if panda is not None else None}
+    for c in configs:
+        if c is not panda:
+            figures["configurations"][c.label] = {"rate": med(c.rates), "x_panda": x_panda(c.rates),
+                                                  "step_alone": med(c.step_rates),
+                                                  "step_alone_x_panda": x_panda(c.step_rates)}
+    figures["reset_ms"] = {label: 1e3 * med(rand) for label, rand, _, _ in reset_rows}
+    aims = []
+    for policy, key, target, what in (("random", "x_panda", AIM_RANDOM, "env step, random actions, resets included"),
+                                      ("expert", "step_alone_x_panda", AIM_EXPERT_STEP,
+                                       "env.step alone, driven by the scripted expert")):
+        ratios = [figures["configurations"][f"Jenga {mode} {policy}"][key] for mode in ACTION_MODES]
+        known = None not in ratios
+        measured = " / ".join(f"{r:.2f}x" for r in ratios) + " panda" if known else "-"
+        met = min(ratios) >= target if known else None
+        aims.append(aim(f"{what} ({' / '.join(ACTION_MODES)})", measured, f">= {target:.1f}x", met))
+        if known:
+            print(f"aim: {what}, every action mode >= {target:.1f}x panda-gym: {measured} "
+                  f"{'met' if met else 'NOT met'}")
 
     print()
     print(f"3. whole tower: expert places blocks 52-54 on a 17-layer tower (blocks_per_episode=3, start_layers=17, "
@@ -297,6 +318,9 @@ def main(argv: list[str] | None = None) -> int:
     print("  ok: all 3 placed, no collapse and the finished tower stood 2 s (is_success); "
           "sim s includes that stand test")
 
+    figures["tower_top_three"] = {preset: {"sim_per_wall": med(d["ratio"]), "rate": med(d["rate"])}
+                                  for preset, d in tower.items()}
+    write_results(args.json, "env_speed", vars(args), figures, aims)
     for c in configs:
         c.env.close()
     for d in tower.values():

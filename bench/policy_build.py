@@ -1,6 +1,6 @@
 """Benchmark: a whole build driven by a trained model, against the same build driven by the expert.
 
-``python bench/policy_build.py [--model models/bc_sac_JengaTower-v0.zip] [--builds N] [--seed S]``
+``python bench/policy_build.py [--model models/bc_sac_JengaTower-v0.zip] [--builds N] [--seed S] [--json PATH]``
 
 What every learned evaluation, DAgger round and recording pays per step is the env step plus the model's
 ``predict``. Each round builds the 54-block tower from an empty table three times on the same reset seed
@@ -22,7 +22,7 @@ import sys
 import time
 from pathlib import Path
 
-from common import REPO_ROOT, load_avg, machine_info, quiet_stdout  # also puts the checkout on sys.path
+from common import REPO_ROOT, add_json_argument, aim, load_avg, machine_info, quiet_stdout, write_results
 
 with quiet_stdout():
     import gymnasium as gym
@@ -66,6 +66,7 @@ def main(argv: list[str] | None = None) -> int:
                         help="a saved SB3 model (its action mode is read from the file name: '_joint' or not)")
     parser.add_argument("--builds", type=int, default=2, help="rounds (default 2)")
     parser.add_argument("--seed", type=int, default=0, help="reset seed of round 1 (default 0)")
+    add_json_argument(parser)
     args = parser.parse_args(argv)
     if args.builds < 1:
         parser.error(f"--builds must be >= 1, got {args.builds}")
@@ -93,17 +94,27 @@ def main(argv: list[str] | None = None) -> int:
     header = f"{'policy':<14} {'wall s':>7} {'x expert':>9} {'ms/predict':>11} {'steps':>6} {'placed':>7}"
     print(header)
     print("-" * len(header))
+    figures = {}
     for name in names:
         ratio = med(row["wall"] / base["wall"] for row, base in zip(rows[name], rows["expert"], strict=True))
-        print(f"{name:<14} {med(r['wall'] for r in rows[name]):>7.1f} {ratio:>8.2f}x "
-              f"{med(r['predict_ms'] for r in rows[name]):>11.3f} {med(r['steps'] for r in rows[name]):>6.0f} "
-              f"{min(r['placed'] for r in rows[name]):>4}/54")
+        mine = rows[name]
+        figures[name] = {"wall": med(r["wall"] for r in mine), "x_expert": ratio,
+                         "predict_ms": med(r["predict_ms"] for r in mine), "steps": med(r["steps"] for r in mine),
+                         "placed_min": min(r["placed"] for r in mine)}
+        print(f"{name:<14} {figures[name]['wall']:>7.1f} {ratio:>8.2f}x {figures[name]['predict_ms']:>11.3f} "
+              f"{figures[name]['steps']:>6.0f} {figures[name]['placed_min']:>4}/54")
     same = all((a["steps"], a["placed"]) == (b["steps"], b["placed"])
                for a, b in zip(rows["model.predict"], rows["lean"], strict=True))
     lean_ratio = med(row["wall"] / base["wall"] for row, base in zip(rows["lean"], rows["expert"], strict=True))
     print(f"lean and model.predict builds the same (steps, blocks placed): {same}")
     print(f"aim (lean): <= {AIM_RATIO:.1f}x the expert's build: {lean_ratio:.2f}x "
           f"{'met' if lean_ratio <= AIM_RATIO else 'NOT met'}")
+    figures["lean_builds_as_predict"] = same
+    measured = (f"{lean_ratio:.2f}x ({figures['lean']['wall']:.1f} s / {figures['expert']['wall']:.1f} s; "
+                f"`model.predict` {figures['model.predict']['x_expert']:.2f}x)")
+    write_results(args.json, "policy_build", vars(args), figures,
+                  [aim("a whole build by the shipped clone through `agents.inference.lean`, wall time over the "
+                       "expert's", measured, f"<= {AIM_RATIO:.1f}x", lean_ratio <= AIM_RATIO)])
     print(f"load avg at the end {load_avg()}")
     env.close()
     return 0

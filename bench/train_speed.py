@@ -1,6 +1,6 @@
 """Benchmark: SAC training throughput on JengaTower-v0, against SAC on panda-gym's PandaPickAndPlace-v3.
 
-``python bench/train_speed.py [--steps N] [--repeat R] [--seed S] [--skip-panda]``
+``python bench/train_speed.py [--steps N] [--repeat R] [--seed S] [--skip-panda] [--json PATH]``
 
 Both models are SAC + HER with the settings of ``hyperparams/sac_online.yml`` (MultiInputPolicy, 3 x 256
 units, batch 256, one gradient step per env step, one torch thread), so the comparison is of the
@@ -20,7 +20,7 @@ import statistics
 import time
 from pathlib import Path
 
-from common import load_avg, machine_info, quiet_stdout  # also puts the checkout on sys.path
+from common import add_json_argument, aim, load_avg, machine_info, quiet_stdout, write_results  # checkout on sys.path
 
 with quiet_stdout():
     import gymnasium as gym
@@ -40,6 +40,7 @@ ENV_ID = jenga_gym.ENV_ID
 ONLINE_SAC = Path(__file__).resolve().parents[1] / "hyperparams" / "sac_online.yml"
 PACKAGES = ("numpy", "pybullet", "gymnasium", "stable-baselines3", "torch", "panda-gym")  # on the first line
 _LEARNING_STARTS = 500  # steps of random actions before the clock starts (both models)
+AIM_RATIO = 1.0  # issue 18: SAC + HER training at least as fast as on panda
 
 
 def make_model(env_id: str, seed: int, **env_kwargs) -> SAC:
@@ -97,6 +98,7 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--repeat", type=int, default=3, help="rounds (default 3)")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--skip-panda", action="store_true", help="leave the panda baseline out")
+    add_json_argument(parser)
     args = parser.parse_args(argv)
     if args.steps < 1 or args.repeat < 1:
         parser.error(f"--steps and --repeat must be >= 1, got {args.steps} and {args.repeat}")
@@ -123,17 +125,27 @@ def main(argv: list[str] | None = None) -> None:
               flush=True)
     print(f"\nSAC + HER training, {args.steps} env steps (and as many gradient steps) per round, "
           f"median of {args.repeat} rounds:")
+    med = statistics.median
     panda = rates.get("PandaPickAndPlace-v3 (ee)")
+    jenga = f"{ENV_ID} (cartesian)"
+    ratio = med(a / b for a, b in zip(rates[jenga], panda, strict=True)) if panda else None
     for label, values in rates.items():
-        line = f"  {label:28s} {statistics.median(values):7.1f} env steps/s"
-        if panda and label.startswith("Jenga"):
-            line += f"   {statistics.median(a / b for a, b in zip(values, panda, strict=True)):.2f} x panda"
+        line = f"  {label:28s} {med(values):7.1f} env steps/s"
+        if ratio is not None and label == jenga:
+            line += f"   {ratio:.2f} x panda"
         print(line)
+    figures = {label: {"rate": med(rates[label]), "ms_per_step": {part: med(split[part] for split in values)
+                                                                 for part in values[0]}}
+               for label, values in splits.items()}
     print("  ms per env step (median over rounds): " + "; ".join(
-        f"{label.split()[0]}: " + ", ".join(
-            f"{part} {statistics.median(split[part] for split in values):.2f}" for part in values[0])
-        for label, values in splits.items()))
+        f"{label.split()[0]}: " + ", ".join(f"{part} {ms:.2f}" for part, ms in figure["ms_per_step"].items())
+        for label, figure in figures.items()))
     print(f"load avg after: {load_avg()}")
+    measured = "-" if ratio is None else \
+        f"{ratio:.2f}x ({figures[jenga]['rate']:.1f} vs {med(panda):.1f} env steps/s)"
+    write_results(args.json, "train_speed", vars(args), figures,
+                  [aim("SAC + HER training (`hyperparams/sac_online.yml`'s settings)", measured, f">= {AIM_RATIO:.1f}x",
+                       None if ratio is None else ratio >= AIM_RATIO)])
 
 
 if __name__ == "__main__":

@@ -1,7 +1,7 @@
 """Benchmark: the whole 54-block build by the scripted expert, against panda-gym's PandaPickAndPlace-v3.
 
 ``python bench/whole_build.py [--builds N] [--seed S] [--presets fast[,fast-top,full,...]] [--panda-steps M]
-[--fresh-world] [--skip-panda]``
+[--fresh-world] [--skip-panda] [--json PATH]``
 
 ``fast-top`` is ``fast`` with ``PhysicsConfig.release_wakes_tower=False`` (a release wakes only the dynamic
 top layers; opt-in while its outcomes are checked).
@@ -30,7 +30,7 @@ import statistics
 import sys
 import time
 
-from common import load_avg, machine_info, quiet_stdout  # also puts the checkout on sys.path
+from common import add_json_argument, aim, load_avg, machine_info, quiet_stdout, write_results  # checkout on sys.path
 
 with quiet_stdout():
     import gymnasium as gym
@@ -93,6 +93,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--panda-steps", type=int, default=1000, help="panda steps before and after each build")
     ap.add_argument("--fresh-world", action="store_true", help="keep_world=False in every preset")
     ap.add_argument("--skip-panda", action="store_true", help="leave out the panda-gym baseline")
+    add_json_argument(ap)
     args = ap.parse_args(argv)
     presets = [name.strip() for name in args.presets.split(",") if name.strip()]
     for name in presets:
@@ -143,17 +144,28 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{name:<8} {med(r['rate'] for r in rows):>8.0f} {ratio} {med(r['sim_rate'] for r in rows):>14.1f} "
               f"{med(r['steps'] for r in rows):>6.0f} {med(r['wall'] for r in rows):>7.1f} "
               f"{min(r['placed'] for r in rows):>4}/54 {sum(r['built'] for r in rows):>3}/{len(rows)}")
-    if "fast" in results:
-        rows = results["fast"]
-        sim_rate = med(r["sim_rate"] for r in rows)
+    figures = {name: {"rate": med(r["rate"] for r in rows), "sim_per_wall": med(r["sim_rate"] for r in rows),
+                      "x_panda": med(r["ratio"] for r in rows) if panda is not None else None,
+                      "steps": med(r["steps"] for r in rows), "wall": med(r["wall"] for r in rows),
+                      "placed_min": min(r["placed"] for r in rows), "built": sum(r["built"] for r in rows),
+                      "builds": len(rows)}
+               for name, rows in results.items()}
+    aims = []
+    if "fast" in figures:
+        fast = figures["fast"]
+        ratio, sim_rate = fast["x_panda"], fast["sim_per_wall"]
+        met = None if ratio is None else ratio >= AIM_RATIO and sim_rate >= AIM_SIM_RATE
+        measured = ("-" if ratio is None else f"{ratio:.2f}x") + f", {sim_rate:.1f} simulated s per wall s"
+        aims.append(aim("the whole 54-block build by the expert, env.step alone", measured,
+                        f">= {AIM_RATIO:.1f}x and >= {AIM_SIM_RATE:.0f}", met))
         line = f"aims (fast): >= {AIM_SIM_RATE:.0f} sim s per wall s: {sim_rate:.1f} " \
                f"{'met' if sim_rate >= AIM_SIM_RATE else 'NOT met'}"
-        if panda is not None:
-            ratio = med(r["ratio"] for r in rows)
+        if ratio is not None:
             line += f"; >= {AIM_RATIO:.1f}x panda: {ratio:.2f}x {'met' if ratio >= AIM_RATIO else 'NOT met'}"
         print(line)
     print("x panda: the build's env.step rate over PandaPickAndPlace-v3's random-action rate (resets included), "
           "measured just before and after the build")
+    write_results(args.json, "whole_build", vars(args), figures, aims)
     for env in envs.values():
         env.close()
     if panda is not None:
