@@ -98,6 +98,7 @@ def aim(workload: str, measured: str, target: str, met: bool | None) -> dict:
 
 
 def add_json_argument(parser: argparse.ArgumentParser) -> None:
+    """The ``--json PATH`` option every benchmark with an aim takes."""
     parser.add_argument("--json", metavar="PATH", default=None,
                         help="also write the figures and the aims to this JSON file (bench/aims.py reads it)")
 

@@ -96,8 +96,8 @@ def main(argv: list[str] | None = None) -> int:
     print("-" * len(header))
     figures = {}
     for name in names:
-        ratio = med(row["wall"] / base["wall"] for row, base in zip(rows[name], rows["expert"], strict=True))
         mine = rows[name]
+        ratio = med(row["wall"] / base["wall"] for row, base in zip(mine, rows["expert"], strict=True))
         figures[name] = {"wall": med(r["wall"] for r in mine), "x_expert": ratio,
                          "predict_ms": med(r["predict_ms"] for r in mine), "steps": med(r["steps"] for r in mine),
                          "placed_min": min(r["placed"] for r in mine)}
