@@ -9,7 +9,7 @@ and its figures and aims to ``DIR/<name>.json`` (``--json``). Then it prints the
 workload, command, measured, aim, met. ``--from-json`` makes the table of the JSON files already in DIR
 without running anything. ``--write FILE`` puts the table into FILE between the two marker lines
 ``<!-- aims table: bench/aims.py -->`` and ``<!-- end of the aims table -->``, which is how
-``docs/speed.md``'s table is regenerated (``python bench/aims.py --write docs/speed.md``, about 8 minutes).
+``docs/speed.md``'s table is regenerated (``python bench/aims.py --write docs/speed.md``, about 6 minutes).
 ``--quick`` runs each script on tiny sizes, to check the pipeline: its figures are not measurements, and
 it cannot be combined with ``--write``.
 """

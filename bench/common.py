@@ -103,7 +103,7 @@ def add_json_argument(parser: argparse.ArgumentParser) -> None:
                         help="also write the figures and the aims to this JSON file (bench/aims.py reads it)")
 
 
-def write_results(path: str | None, script: str, argv: dict, figures: dict, aims: list[dict]) -> None:
+def write_results(path: str | None, script: str, arguments: dict, figures: dict, aims: list[dict]) -> None:
     """Write a run's figures and aims to ``path`` (nothing when ``None``), atomically."""
     if path is None:
         return
@@ -113,7 +113,7 @@ def write_results(path: str | None, script: str, argv: dict, figures: dict, aims
     shown = [arg for i, arg in enumerate(sys.argv[1:])
              if arg != "--json" and sys.argv[i] != "--json" and not arg.startswith("--json=")]
     data = {"script": script, "command": " ".join(["python", f"bench/{script}.py", *shown]),
-            "date": datetime.date.today().isoformat(), "arguments": argv, "machine": machine_info(),
+            "date": datetime.date.today().isoformat(), "arguments": arguments, "machine": machine_info(),
             "figures": figures, "aims": aims}
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
